@@ -35,8 +35,8 @@ def _one(length_km: float) -> dict[str, float]:
     import numpy as np
 
     from roadvib.analysis import analyze
-    from roadvib.generate import iso8608_profile
     from roadvib.profile import Profile
+    from roadvib.profile.generate import iso8608_profile
 
     n = round(length_km * 1000 / DX_M) + 1
     tracks = {name: iso8608_profile(length_km * 1000, DX_M, iso_class=ISO_CLASS, seed=seed).elevation[0][:n]

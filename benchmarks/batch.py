@@ -49,9 +49,9 @@ import numpy as np
 from roadvib.batch import load_config, run_batch
 from roadvib.batch.executors import run_local
 from roadvib.batch.inputs import collect_inputs
-from roadvib.generate import iso8608_profile
 from roadvib.io import write_profile
 from roadvib.profile import Profile
+from roadvib.profile.generate import iso8608_profile
 
 DASK_WORKER_SETTINGS = {
     "distributed.worker.profile.enabled": False,

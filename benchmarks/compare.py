@@ -1,7 +1,7 @@
-"""Profile comparison speed: cross-correlation of two IRI-filtered runs (roadvib.compare).
+"""Profile comparison speed: cross-correlation of two IRI-filtered runs (roadvib.profilometer.compare).
 
 Two runs of the same seeded ISO 8608 road (1 km at 25 mm by default: 40 001 samples each),
-the second shifted by 2.3 m and noisy. Times :func:`roadvib.compare.cross_correlate`
+the second shifted by 2.3 m and noisy. Times :func:`roadvib.profilometer.compare.cross_correlate`
 (IRI filter of both runs + FFT correlation over ±15 m + alignment), its parts, and, for
 scale, the same correlation by direct sums over the searched lags. Target (issue 14):
 < 1 s for two 1 km runs at 25 mm.
@@ -17,9 +17,9 @@ import argparse
 import numpy as np
 
 from _timing import best_of
-from roadvib.compare import cross_correlate, filtered_run
-from roadvib.generate import iso8608_profile
 from roadvib.profile import Profile
+from roadvib.profile.generate import iso8608_profile
+from roadvib.profilometer.compare import cross_correlate, filtered_run
 
 
 def main() -> None:

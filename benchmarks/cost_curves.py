@@ -27,10 +27,10 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 import numpy as np
 
 from _timing import best_of
-from roadvib import roughness, spectrum
-from roadvib.generate import iso8608_profile
 from roadvib.profile import Profile
-from roadvib.response import response
+from roadvib.profile.generate import iso8608_profile
+from roadvib.response.spectral import response
+from roadvib.road import roughness, spectrum
 
 DX = 0.025
 SPEEDS = np.array([40.0, 80.0, 120.0]) / 3.6

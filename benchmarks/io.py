@@ -61,9 +61,9 @@ def main() -> None:
 
     import numpy as np
 
-    from roadvib.generate import iso8608_profile
     from roadvib.io import write_profile
     from roadvib.profile import Profile
+    from roadvib.profile.generate import iso8608_profile
 
     work = Path(tempfile.mkdtemp(prefix="roadvib-bench-", dir=args.dir))
     try:

@@ -19,7 +19,7 @@ from numba import njit
 from scipy import signal
 
 from _timing import best_of
-from roadvib import roughness
+from roadvib.road import roughness
 from roadvib.standards import astm_e1926 as e1926
 
 DX = 0.025

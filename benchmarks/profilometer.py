@@ -19,9 +19,9 @@ import numpy as np
 import scipy.fft as sfft
 
 from _timing import best_of
-from roadvib.measurement import ChordDevice, measure
 from roadvib.profile import Profile
-from roadvib.reconstruct import Band, InverseFilter, band_error, reconstruct
+from roadvib.profilometer.measurement import ChordDevice, measure
+from roadvib.profilometer.reconstruct import Band, InverseFilter, band_error, reconstruct
 
 DX = 0.01
 

@@ -17,8 +17,8 @@ import numpy as np
 from numba import njit
 
 from _timing import best_of
-from roadvib import localized, profilograph, ride_number, roughness
 from roadvib.profile import Profile
+from roadvib.road import localized, profilograph, ride_number, roughness
 from roadvib.standards import astm_e1926 as e1926
 
 DX = 0.025

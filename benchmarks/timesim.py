@@ -29,7 +29,7 @@ from numba import njit
 
 from _timing import best_of
 from roadvib.profile import Profile
-from roadvib.timesim import (
+from roadvib.response.timedomain import (
     _modal_form,
     _run,
     discretize_foh,
@@ -99,7 +99,7 @@ def main(length_m: float = LENGTH_M) -> None:
 
     print(f"half car, {length_m:g} m at {DX_M * 100:g} cm, {SPEED_M_S * 3.6:g} km/h: {steps} steps;"
           " CPU time of one core (wall clock in brackets, the machine may be shared)")
-    print(f"roadvib.timesim.simulate : {ms(t_ours)}   ({steps / w_ours / 1e6:.1f} M/s wall)")
+    print(f"roadvib.response.timedomain.simulate : {ms(t_ours)}   ({steps / w_ours / 1e6:.1f} M/s wall)")
     print(f"  simulate_inputs        : {ms(t_inputs)}   (discretisation, modal form, stepping)")
     print(f"  stepping kernel alone  : {ms(t_kernel)}")
     print(f"  dependency chain alone : {ms(t_chain)}   (one 2x2 block update per step: the bound)")

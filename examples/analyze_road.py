@@ -11,7 +11,7 @@ from pathlib import Path
 
 import roadvib
 from roadvib.data import example_profile_path
-from roadvib.response import response
+from roadvib.response.spectral import response
 from roadvib.vehicle import load_vehicle
 
 

@@ -1,4 +1,4 @@
-"""Shared test helpers: seeded test roads built independently of roadvib.generate.
+"""Shared test helpers: seeded test roads built independently of roadvib.profile.generate.
 
 The roads are FFT syntheses from the ISO 8608 class PSD (random phases, seeded), so tests
 of roadvib's own generators and estimators do not compare roadvib with itself. Each is a

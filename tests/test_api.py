@@ -21,28 +21,28 @@ from roadvib.analysis import AnalysisResult
 
 # Public dataclasses that are not results: inputs, settings, parts of the report builder.
 NOT_RESULTS = {
-    "roadvib.profile.Profile": "the input data (own repr; written with roadvib.io.write_profile)",
-    "roadvib.profile.Event": "an input marker on a profile",
-    "roadvib.quality.Gap": "a finding carried by a warning message",
-    "roadvib.quality.Spike": "a finding carried by a warning message",
-    "roadvib.measurement.ChordDevice": "a device description (input)",
-    "roadvib.reconstruct.Band": "an input band",
-    "roadvib.repair.Repair": "an input operation (has to_dict)",
-    "roadvib.condition.PlanTarget": "an input target (the repair criterion)",
-    "roadvib.comfort.SeatPoint": "an input seat position",
-    "roadvib.road_input.RoadSpectrum": "an input road model (short repr, checked below)",
-    "roadvib.road_input.TrackInputs": "an input road model (short repr, checked below)",
+    "roadvib.profile.base.Profile": "the input data (own repr; written with roadvib.io.write_profile)",
+    "roadvib.profile.base.Event": "an input marker on a profile",
+    "roadvib.profile.quality.Gap": "a finding carried by a warning message",
+    "roadvib.profile.quality.Spike": "a finding carried by a warning message",
+    "roadvib.profilometer.measurement.ChordDevice": "a device description (input)",
+    "roadvib.profilometer.reconstruct.Band": "an input band",
+    "roadvib.decisions.repair.Repair": "an input operation (has to_dict)",
+    "roadvib.decisions.condition.PlanTarget": "an input target (the repair criterion)",
+    "roadvib.response.comfort.SeatPoint": "an input seat position",
+    "roadvib.road.input_spectrum.RoadSpectrum": "an input road model (short repr, checked below)",
+    "roadvib.road.input_spectrum.TrackInputs": "an input road model (short repr, checked below)",
     "roadvib.standards.iso_2631_1.WeightingParams": "constants of the standard",
     "roadvib.vehicle.base.OutputSpec": "part of a vehicle model",
     "roadvib.vehicle.base.SystemMatrices": "part of a vehicle model",
-    "roadvib.report.Figure": "report builder internals",
-    "roadvib.report.Table": "report builder internals",
-    "roadvib.report.Section": "report builder internals",
-    "roadvib.report.ReportContent": "report builder internals",
+    "roadvib.report.html.Figure": "report builder internals",
+    "roadvib.report.html.Table": "report builder internals",
+    "roadvib.report.html.Section": "report builder internals",
+    "roadvib.report.html.ReportContent": "report builder internals",
     "roadvib.batch.compute.FileResult": "internal record of one batch file (stored as Parquet)",
     "roadvib.batch.inputs.FileTask": "an input file of a batch",
     "roadvib.batch.store.StoredResult": "internal record of what the batch store holds for one input",
-    "roadvib.grinding.GrindTarget": "an input target of a grinding plan",
+    "roadvib.decisions.grinding.GrindTarget": "an input target of a grinding plan",
 }
 
 
@@ -61,7 +61,7 @@ def _public_dataclasses() -> dict[str, type]:
 
 @pytest.fixture(scope="module")
 def analysis() -> AnalysisResult:
-    from roadvib.generate import paper_undulating_road
+    from roadvib.profile.generate import paper_undulating_road
 
     return roadvib.analyze(paper_undulating_road(seed=0, dx=0.25), speeds_m_s=[20.0, 30.0])
 
@@ -69,17 +69,20 @@ def analysis() -> AnalysisResult:
 @pytest.fixture(scope="module")
 def results(analysis: AnalysisResult) -> dict[str, Any]:
     """One instance of every public result class, from real (small) computations."""
-    from roadvib import coherence, locate, measurement, reconstruct, spectrum, timesim, tuning
     from roadvib.batch import BatchReport
-    from roadvib.compare import compare_runs, cross_correlate
-    from roadvib.generate import iso8608_profile
-    from roadvib.grinding import grind
-    from roadvib.localized import localized_roughness
-    from roadvib.profilograph import profilograph_pi
-    from roadvib.ride_number import ride_number_segments
-    from roadvib.ride_quality import ride_quality
-    from roadvib.straightedge import straightedge
-    from roadvib.tuning_problem import TuningProblem
+    from roadvib.decisions import locate, tuning
+    from roadvib.decisions.grinding import grind
+    from roadvib.decisions.tuning_problem import TuningProblem
+    from roadvib.profile.generate import iso8608_profile
+    from roadvib.profilometer import measurement, reconstruct
+    from roadvib.profilometer.compare import compare_runs, cross_correlate
+    from roadvib.response import timedomain as timesim
+    from roadvib.road import coherence, spectrum
+    from roadvib.road.localized import localized_roughness
+    from roadvib.road.profilograph import profilograph_pi
+    from roadvib.road.ride_number import ride_number_segments
+    from roadvib.road.ride_quality import ride_quality
+    from roadvib.road.straightedge import straightedge
 
     two, tts = coherence.generate_two_track(120.0, 0.25, 64e-6, track_width_m=1.5, band=(0.02, 2.0), seed=2)
     prof = iso8608_profile(60.0, 0.05, iso_class="B", seed=4)

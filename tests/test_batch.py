@@ -180,13 +180,13 @@ def test_values_match_the_library_and_closed_forms(tmp_path: Path) -> None:
     np.testing.assert_allclose(seg["long_wave_rms_left_mm"], one["long_wave_rms_left_mm"], rtol=2e-3)
     assert seg["repair_long_wave"] == [v > 5.0 for v in seg["long_wave_rms_left_mm"]]
 
-    from roadvib.roughness import iri_segments
+    from roadvib.road.roughness import iri_segments
 
     prof = read_profile(tmp_path / "sine.csv")
     ref = iri_segments(prof, segment_length=100.0)
     np.testing.assert_array_equal(seg["iri_left_m_per_km"], ref.iri_m_per_km[0])
     np.testing.assert_array_equal(seg["iri_mri_m_per_km"], ref.mri_m_per_km)
-    from roadvib.ride_quality import ride_quality
+    from roadvib.road.ride_quality import ride_quality
 
     rq = ride_quality(prof, segment_length=100.0)
     np.testing.assert_array_equal(seg["rn"], rq.rn)
@@ -200,7 +200,7 @@ def test_values_match_the_library_and_closed_forms(tmp_path: Path) -> None:
 def test_locate_flags_the_papers_undulation(tmp_path: Path) -> None:
     """The paper's undulating road (class A, 10 mm / 34 m undulation over 100–300 m) at
     120 km/h: locate flags segments inside 100–300 m with a dominant wavelength near 34 m."""
-    from roadvib.generate import paper_undulating_road
+    from roadvib.profile.generate import paper_undulating_road
 
     write_profile(paper_undulating_road(0), tmp_path / "undulating.csv")
     cfg = load_config(speeds="120km/h", locate={"enabled": True, "a_v_threshold_m_per_s2": 0.315})
@@ -216,9 +216,9 @@ def test_locate_flags_the_papers_undulation(tmp_path: Path) -> None:
 def test_response_rows_match_the_response_module(reference: Path) -> None:
     resp = read_dataset(reference / "response")
     if resp.num_rows == 0:
-        pytest.skip("roadvib.response not available")
-    from roadvib import response as rmod
-    from roadvib.spectrum import psd
+        pytest.skip("roadvib.response.spectral not available")
+    from roadvib.response import spectral as rmod
+    from roadvib.road.spectrum import psd
 
     row = resp.slice(0, 1).to_pylist()[0]
     prof = read_profile(row["file"]).crop(row["start_m"], row["end_m"])

@@ -14,7 +14,7 @@ import typer
 
 from roadvib.cli import app, main
 from roadvib.cli.reading import READ_OPTION_NAMES, ReadOptions
-from roadvib.quality import DataWarning
+from roadvib.profile.quality import DataWarning
 
 ROOT = typer.main.get_command(app)
 
@@ -102,8 +102,8 @@ def _platform_crg(tmp_path: Path) -> Path:
 
 
 def test_crg_refusal_has_a_way_out(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    # the guards that refuse such a surface come with roadvib.plausibility
-    pytest.importorskip("roadvib.plausibility")
+    # the guards that refuse such a surface come with roadvib.road.plausibility
+    pytest.importorskip("roadvib.road.plausibility")
     crg = _platform_crg(tmp_path)
     assert main(["info", str(crg)]) == 2
     err = capsys.readouterr().err
@@ -123,7 +123,7 @@ def test_crg_refusal_has_a_way_out(tmp_path: Path, capsys: pytest.CaptureFixture
 def test_accept_implausible_reads_only_what_the_guards_refuse(tmp_path: Path) -> None:
     from roadvib.errors import InputFileError
 
-    pytest.importorskip("roadvib.plausibility")
+    pytest.importorskip("roadvib.road.plausibility")
     crg = _platform_crg(tmp_path)
     with pytest.raises(InputFileError):
         ReadOptions().read(crg)

@@ -8,7 +8,8 @@ import scipy.integrate
 import scipy.signal
 
 from roadvib.cli import main
-from roadvib.coherence import (
+from roadvib.profile import Profile
+from roadvib.road.coherence import (
     TwoTrackSpectrum,
     generate_two_track,
     isotropic_coherence,
@@ -16,7 +17,6 @@ from roadvib.coherence import (
     response_psd,
     two_track_spectrum,
 )
-from roadvib.profile import Profile
 from roadvib.standards import iso_8608
 from roadvib.vehicle import builtin_vehicle
 

@@ -9,7 +9,8 @@ import pytest
 import scipy.integrate
 import scipy.signal
 
-from roadvib.comfort import (
+from roadvib.errors import ParameterError
+from roadvib.response.comfort import (
     SeatPoint,
     comfort_summary,
     seat_axes,
@@ -20,7 +21,6 @@ from roadvib.comfort import (
     weighted_rms_from_time,
     weighting_sos,
 )
-from roadvib.errors import ParameterError
 from roadvib.standards.iso_2631_1 import (
     comfort_class,
     comfort_classes,

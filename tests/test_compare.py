@@ -1,15 +1,20 @@
-"""Profile comparison by cross-correlation of IRI-filtered profiles (roadvib.compare)."""
+"""Profile comparison by cross-correlation of IRI-filtered profiles (roadvib.profilometer.compare)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from roadvib.compare import R56_ACCURACY_MIN, compare_runs, cross_correlate, filtered_run
 from roadvib.errors import ParameterError
-from roadvib.generate import iso8608_profile
 from roadvib.profile import Profile
-from roadvib.roughness import iri_filtered_slope, rectified_slope
+from roadvib.profile.generate import iso8608_profile
+from roadvib.profilometer.compare import (
+    R56_ACCURACY_MIN,
+    compare_runs,
+    cross_correlate,
+    filtered_run,
+)
+from roadvib.road.roughness import iri_filtered_slope, rectified_slope
 
 DX = 0.025
 ROAD = iso8608_profile(460.0, DX, iso_class="B", seed=11)

@@ -10,14 +10,14 @@ import math
 import numpy as np
 import pytest
 
-from roadvib.comfort import spectral_comfort
-from roadvib.condition import ConditionEvaluator, PlanTarget, parse_target, road_condition
-from roadvib.generate import iso8608_profile, paper_undulating_road
-from roadvib.locate import comfort_along, locate
-from roadvib.plot_decimate import minmax_decimate
-from roadvib.repair import Repair
-from roadvib.repair_plan import plan
-from roadvib.response import response
+from roadvib.decisions.condition import ConditionEvaluator, PlanTarget, parse_target, road_condition
+from roadvib.decisions.locate import comfort_along, locate
+from roadvib.decisions.plan import plan
+from roadvib.decisions.repair import Repair
+from roadvib.plot.decimate import minmax_decimate
+from roadvib.profile.generate import iso8608_profile, paper_undulating_road
+from roadvib.response.comfort import spectral_comfort
+from roadvib.response.spectral import response
 from roadvib.standards.iso_2631_1 import axis_weight, weighting_magnitude
 from roadvib.vehicle import load_vehicle
 

@@ -5,14 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from roadvib.critical import (
+from roadvib.response.critical import (
     critical_speeds,
     dominant_wavelength,
     harmful_wavelengths,
     wavelength_contributions,
 )
-from roadvib.response import response
-from roadvib.road_input import RoadSpectrum
+from roadvib.response.spectral import response
+from roadvib.road.input_spectrum import RoadSpectrum
 from roadvib.vehicle import load_vehicle
 
 V120 = 120 / 3.6

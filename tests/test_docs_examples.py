@@ -127,9 +127,9 @@ def _commands(block: Block) -> list[tuple[int, str, list[str]]]:
 
 def _prepare(ws: Path) -> None:
     """The files the examples name: small generated roads (two tracks where needed)."""
-    from roadvib.coherence import generate_two_track
-    from roadvib.generate import iso8608_profile, paper_undulating_road
     from roadvib.io import write_profile
+    from roadvib.profile.generate import iso8608_profile, paper_undulating_road
+    from roadvib.road.coherence import generate_two_track
     from roadvib.vehicle import load_vehicle, vehicle_to_toml
 
     two, _ = generate_two_track(300.0, 0.25, 64e-6, track_width_m=1.5, band=(0.02, 2.0), seed=1,

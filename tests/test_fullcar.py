@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from roadvib import timesim
-from roadvib.coherence import TwoTrackSpectrum, generate_two_track, mean_square
+from roadvib.response import timedomain as timesim
+from roadvib.road.coherence import TwoTrackSpectrum, generate_two_track, mean_square
 from roadvib.standards import iso_8608
 from roadvib.vehicle import FullCar, builtin_vehicle, load_vehicle
 from roadvib.vehicle.library import vehicle_from_dict, vehicle_to_dict, vehicle_to_toml

@@ -7,7 +7,7 @@ import pytest
 from scipy.signal import welch
 
 from roadvib.errors import ParameterError
-from roadvib.generate import (
+from roadvib.profile.generate import (
     add_bump,
     add_undulation,
     band_power,
@@ -136,7 +136,7 @@ def test_paper_road() -> None:
         coef = np.linalg.lstsq(basis, c.elevation[0], rcond=None)[0]
         return float(np.hypot(coef[2], coef[3]))
 
-    from roadvib.generate import iso8608_profile as gen
+    from roadvib.profile.generate import iso8608_profile as gen
 
     background = gen(500.0, 0.05, iso_class="A", seed=4)
     assert 0.0035 < amp(p) < 0.0065

@@ -1,4 +1,4 @@
-"""Grinding simulation with machine limits (roadvib.grinding, the "grind" repair)."""
+"""Grinding simulation with machine limits (roadvib.decisions.grinding, the "grind" repair)."""
 
 from __future__ import annotations
 
@@ -10,12 +10,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
+from roadvib.decisions.grinding import grind, parse_grind_target
+from roadvib.decisions.repair import Repair, apply_repairs
 from roadvib.errors import ParameterError
-from roadvib.generate import iso8608_profile
-from roadvib.grinding import grind, parse_grind_target
 from roadvib.profile import Profile
-from roadvib.repair import Repair, apply_repairs
-from roadvib.roughness import iri, iri_segments
+from roadvib.profile.generate import iso8608_profile
+from roadvib.road.roughness import iri, iri_segments
 
 DX = 0.025
 

@@ -11,10 +11,10 @@ import pytest
 
 from roadvib.cli import main
 from roadvib.errors import AnalysisError, InputFileError, ParameterError
-from roadvib.generate import iso8608_profile
 from roadvib.io import read_profile, write_profile
-from roadvib.plausibility import check_iri_sampling, likely_unit
 from roadvib.profile import Profile
+from roadvib.profile.generate import iso8608_profile
+from roadvib.road.plausibility import check_iri_sampling, likely_unit
 
 REAL = Path(__file__).parent / "data" / "real"
 
@@ -103,7 +103,7 @@ def test_iri_ceiling_holds_for_every_100m_stretch(class_a: Path, tmp_path: Path)
     # KRC 2 in course: 42 m/km overall (below the ceiling) but 100 m segments at 68-76 m/km
     f = REAL / "krc-rms-courses-chrono" / "detrended_rms_course_2in.crg"
     p = read_profile(f, check_plausibility=False)
-    from roadvib.roughness import iri_segments
+    from roadvib.road.roughness import iri_segments
 
     seg = iri_segments(p)
     assert seg.mri_overall_m_per_km < 50 < float(seg.iri_m_per_km.max())
@@ -115,7 +115,7 @@ def test_iri_ceiling_holds_for_every_100m_stretch(class_a: Path, tmp_path: Path)
     part = p.elevation[0][int(300 / p.dx): int(400 / p.dx)]
     road = np.concatenate([z, z, z, z, part + z[-1] - part[0], z])
     whole = write_profile(Profile.from_arrays(road, 0.05, track_names=["left"]), tmp_path / "s.csv")
-    from roadvib.roughness import iri
+    from roadvib.road.roughness import iri
 
     assert iri(road, 0.05) < 50
     with pytest.raises(InputFileError, match=r"over the 100 m from 8[0-9.]+ m"):
@@ -146,7 +146,7 @@ def _flip_bits(src: Path, dst: Path, bit: int) -> Path:
     return dst
 
 
-@pytest.mark.filterwarnings("ignore::roadvib.quality.DataWarning")
+@pytest.mark.filterwarnings("ignore::roadvib.profile.quality.DataWarning")
 @pytest.mark.parametrize("bit", [0x01, 0x04])
 def test_crg_with_flipped_bits_refused(tmp_path: Path, bit: int) -> None:
     src = REAL / "opencrg-belgian-block" / "belgian_block.crg"
@@ -186,7 +186,7 @@ def test_vehicle_toml_int_is_a_float(tmp_path: Path) -> None:
 
 # ---------------------------------------------------------------- generator options
 def test_generator_refuses_ignored_or_impossible_options() -> None:
-    from roadvib.generate import add_bump, add_undulation
+    from roadvib.profile.generate import add_bump, add_undulation
 
     with pytest.raises(ParameterError, match="waviness"):
         iso8608_profile(100.0, 0.05, iso_class="A", waviness=3.0)
@@ -233,7 +233,7 @@ def test_iri_sampling_rule_is_one_function() -> None:
     check_iri_sampling(0.3048, 11.0)  # 1 ft spacing, the 11 m initialisation: accepted
 
 
-@pytest.mark.filterwarnings("ignore::roadvib.quality.DataWarning")
+@pytest.mark.filterwarnings("ignore::roadvib.profile.quality.DataWarning")
 def test_iri_and_analyze_refuse_like_batch(roads: dict[str, Path],
                                            capsys: pytest.CaptureFixture[str]) -> None:
     _one_error(capsys, ["iri", str(roads["short"])], "5 m long", "at least 11 m")
@@ -286,7 +286,7 @@ def test_resource_limits_through_the_cli(roads: dict[str, Path], tmp_path: Path,
 
 
 def test_tuning_map_and_pareto_counts() -> None:
-    from roadvib.tuning import design_map
+    from roadvib.decisions.tuning import design_map
 
     class _P:  # the fields design_map reads before allocating
         variables = ("a", "b", "c", "d")
@@ -395,7 +395,7 @@ def test_segment_default_on_a_short_profile_and_band_above_nyquist(
         roads: dict[str, Path], capsys: pytest.CaptureFixture[str]) -> None:
     import json
 
-    from roadvib.response import response
+    from roadvib.response.spectral import response
 
     # the default 100 m segment on a shorter profile stays one partial segment
     p = iso8608_profile(60.0, 0.1, iso_class="A", seed=3)
@@ -409,7 +409,7 @@ def test_segment_default_on_a_short_profile_and_band_above_nyquist(
 
 
 def test_tune_counts_refused() -> None:
-    from roadvib.tuning import tune
+    from roadvib.decisions.tuning import tune
 
     problem = object()  # refused before the problem is used
     with pytest.raises(ParameterError, match="--pareto"):
@@ -430,7 +430,7 @@ def test_manifest_file_listed_twice(roads: dict[str, Path], tmp_path: Path) -> N
 # ---------------------------------------------------------------- CSV injection
 def test_csv_outputs_neutralise_formulas(roads: dict[str, Path], tmp_path: Path,
                                          capsys: pytest.CaptureFixture[str]) -> None:
-    from roadvib.csv_text import csv_text, safe_cell
+    from roadvib.io.csv_text import csv_text, safe_cell
 
     assert [safe_cell(v) for v in ["=1+2", "+x", "-x", "@x", "-0.5", "left", 3.0]] == [
         "'=1+2", "'+x", "'-x", "'@x", "-0.5", "left", 3.0]
@@ -449,8 +449,8 @@ def test_report_and_batch_tables_neutralise_formulas() -> None:
     import pandas as pd
 
     from roadvib.batch.store import _csv
-    from roadvib.csv_text import frame_csv_text
-    from roadvib.report import _csv_text
+    from roadvib.io.csv_text import frame_csv_text
+    from roadvib.report.html import _csv_text
 
     rows = [{"file": "@SUM(A1)", "iri": -1.5}]
     assert _csv(["file", "iri"], rows).splitlines()[1] == "'@SUM(A1),-1.5"
@@ -463,8 +463,8 @@ def test_report_and_batch_tables_neutralise_formulas() -> None:
 def test_wheel_lift_off_warns_once_naming_the_output(capsys: pytest.CaptureFixture[str]) -> None:
     import warnings
 
-    from roadvib.response import ModelValidityWarning, response
-    from roadvib.timesim import simulate
+    from roadvib.response.spectral import ModelValidityWarning, response
+    from roadvib.response.timedomain import simulate
     from roadvib.vehicle import load_vehicle
 
     car = load_vehicle("barbosa2012")

@@ -16,19 +16,40 @@ import pytest
 SRC = Path(__file__).resolve().parents[1] / "src"
 PKG = SRC / "roadvib"
 
-#: Layers, lowest first (docs/architecture.md).
-LAYERS = ("core", "support", "compute", "presentation", "facade", "report", "batch", "api", "cli")
-RANK = {name: i for i, name in enumerate(LAYERS)}
+#: Layers, lowest first (docs/architecture.md). Within the computation the packages follow the
+#: data flow: profile → io → road → profilometer → vehicle → response → decisions.
+LAYERS = (
+    "core", "support", "profile", ("road", "vehicle"), "io", "profilometer", "response",
+    "decisions", "presentation", "facade", "report", "batch", "api", "cli",
+)
+"""Lowest first; the layers of one tuple share a rank and may not import each other: a vehicle
+model is built without a road and a road measured without a vehicle; ``response`` joins them."""
+RANK = {name: i for i, group in enumerate(LAYERS) for name in ((group,) if isinstance(group, str) else group)}
 
 #: Layers a module may import only inside a function (lazily), from any layer at or
-#: above ``compute``: plotting and reporting are optional extras.
+#: above ``profile``: plotting and reporting are optional extras.
 LAZY_OK = {"presentation", "report"}
 
-_CORE = {"roadvib.errors", "roadvib.limits", "roadvib.units"}
+_CORE = {"roadvib.errors", "roadvib.limits", "roadvib.units", "roadvib.vocab"}
 _SUPPORT = {
-    "roadvib.serialize", "roadvib.results", "roadvib.csv_text", "roadvib.toml_file",
-    "roadvib.figure_file", "roadvib.profile", "roadvib._iri_kernels", "roadvib._ride_kernels",
-    "roadvib.io.atomic", "roadvib.data",
+    "roadvib.serialize", "roadvib.results", "roadvib.io.csv_text", "roadvib.io.toml_file",
+    "roadvib.io.figure_file", "roadvib.io.atomic", "roadvib.profile", "roadvib.profile.base",
+    "roadvib.data",
+}
+#: Imports across the road/vehicle line still to be moved into ``response`` (the two-track
+#: response and the vehicle's road input), allowed until they are.
+_PENDING = {
+    ("roadvib.road.coherence", "roadvib.vehicle.kernels"),
+    ("roadvib.road.coherence", "roadvib.vehicle.base"),
+    ("roadvib.road.input_spectrum", "roadvib.vehicle.base"),
+}
+
+#: Top-level package → layer.
+_PACKAGES = {
+    "standards": "core", "profile": "profile", "io": "io", "road": "road",
+    "profilometer": "profilometer", "vehicle": "vehicle", "response": "response",
+    "decisions": "decisions", "plot": "presentation", "report": "report", "batch": "batch",
+    "cli": "cli",
 }
 
 
@@ -36,20 +57,13 @@ def layer_of(module: str) -> str:
     """The layer of a dotted ``roadvib`` module name."""
     if module == "roadvib":
         return "api"
-    parts = module.split(".")
-    if module in _CORE or parts[1] == "standards":
+    if module in _CORE:
         return "core"
     if module in _SUPPORT:
         return "support"
-    if parts[1] in ("cli", "batch"):
-        return parts[1]
-    if parts[1].startswith("plot_") or module == "roadvib.paper_figures":
-        return "presentation"
     if module == "roadvib.analysis":
         return "facade"
-    if parts[1].startswith("report"):
-        return "report"
-    return "compute"
+    return _PACKAGES[module.split(".")[1]]
 
 
 def module_name(path: Path) -> str:
@@ -110,9 +124,11 @@ def violations(source: str, module: str, *, is_package: bool = False) -> list[st
         if target == module or (module != "roadvib" and target.startswith(module + ".")):
             continue  # a package importing its own modules
         theirs = layer_of(target)
-        if RANK[theirs] <= RANK[own]:
+        if RANK[theirs] < RANK[own] or theirs == own:
             continue
-        if lazy and theirs in LAZY_OK and RANK[own] >= RANK["compute"]:
+        if (module, target) in _PENDING:
+            continue
+        if lazy and theirs in LAZY_OK and RANK[own] >= RANK["profile"]:
             continue
         how = "lazily " if lazy else ""
         out.append(f"{module} ({own}) {how}imports {target} ({theirs}), line {line}")
@@ -140,20 +156,23 @@ def test_imports_are_seen() -> None:
     # the scanner sees top-level, function-level and from-package imports
     src = (PKG / "analysis.py").read_text(encoding="utf-8")
     got = {(t, lazy) for t, _, lazy in imports_of(ast.parse(src), "roadvib.analysis", False)}
-    assert ("roadvib.response", False) in got  # ``from roadvib import response as _response``
-    assert ("roadvib.report_content", True) in got  # inside a method
-    assert ("roadvib.report", True) in got
+    assert ("roadvib.response.spectral", False) in got  # ``from roadvib import response as _response``
+    assert ("roadvib.report.content", True) in got  # inside a method
+    assert ("roadvib.report.html", True) in got
 
 
 @pytest.mark.parametrize(
     ("module", "source", "needle"),
     [
-        ("roadvib.response", "from roadvib.cli.app import app\n", "roadvib.cli.app (cli)"),
-        ("roadvib.response", "def f():\n    from roadvib.batch import run_batch\n", "lazily imports roadvib.batch"),
+        ("roadvib.response.spectral", "from roadvib.cli.app import app\n", "roadvib.cli.app (cli)"),
+        ("roadvib.response.spectral", "def f():\n    from roadvib.batch import run_batch\n", "lazily imports roadvib.batch"),
         ("roadvib.units", "from roadvib.profile import Profile\n", "roadvib.profile (support)"),
-        ("roadvib.standards.iso_8608", "from roadvib import response\n", "roadvib.response (compute)"),
-        ("roadvib.profile", "def f():\n    from roadvib import plot_profile\n", "roadvib.plot_profile"),
-        ("roadvib.vehicle.half", "from roadvib.plot_vehicle import x\n", "roadvib.plot_vehicle (presentation)"),
+        ("roadvib.road.spectrum", "from roadvib.vehicle.base import VehicleModel\n", "roadvib.vehicle.base (vehicle)"),
+        ("roadvib.vehicle.half", "from roadvib.road.roughness import iri\n", "roadvib.road.roughness (road)"),
+        ("roadvib.io.erd", "from roadvib.response.spectral import response\n", "(response)"),
+        ("roadvib.standards.iso_8608", "from roadvib.response import spectral\n", "roadvib.response.spectral (response)"),
+        ("roadvib.profile.base", "def f():\n    from roadvib.plot import profile\n", "roadvib.plot.profile"),
+        ("roadvib.vehicle.half", "from roadvib.plot.vehicle import x\n", "roadvib.plot.vehicle (presentation)"),
         ("roadvib.analysis", "from roadvib.batch import run_batch\n", "roadvib.batch (batch)"),
         ("roadvib.batch.compute", "from roadvib.cli import reading\n", "roadvib.cli.reading (cli)"),
         ("roadvib.batch.compute", "import importlib\nimportlib.import_module('roadvib.cli.app')\n", "cli"),
@@ -168,9 +187,9 @@ def test_a_synthetic_violation_fails(module: str, source: str, needle: str) -> N
 @pytest.mark.parametrize(
     ("module", "source"),
     [
-        ("roadvib.response", "def f():\n    from roadvib.plot_response import plot\n"),  # lazy plotting
+        ("roadvib.response.spectral", "def f():\n    from roadvib.plot.response import plot\n"),  # lazy plotting
         ("roadvib.cli.app", "from roadvib.batch import run_batch\nfrom roadvib.analysis import analyze\n"),
-        ("roadvib.plot_spectrum", "from roadvib.spectrum import SpatialSpectrum\n"),
+        ("roadvib.plot.spectrum", "from roadvib.road.spectrum import SpatialSpectrum\n"),
         ("roadvib.analysis", "def f():\n    import roadvib\n"),
     ],
 )

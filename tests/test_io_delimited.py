@@ -13,7 +13,7 @@ from roadvib.io import delimited as dmod
 from roadvib.io import read_profile, write_profile
 from roadvib.io.delimited import read_delimited
 from roadvib.profile import Profile
-from roadvib.quality import DataWarning
+from roadvib.profile.quality import DataWarning
 
 REAL = Path(__file__).parent.joinpath("data/real/sorel-iri-profile")
 needs_real = pytest.mark.skipif(not REAL.exists(), reason="shared real data not present")

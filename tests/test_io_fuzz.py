@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from roadvib.errors import RoadvibError
 from roadvib.io import read_profile
 from roadvib.profile import Profile
-from roadvib.quality import DataWarning
+from roadvib.profile.quality import DataWarning
 
 SETTINGS = settings(max_examples=120, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow])

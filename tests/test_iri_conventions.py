@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from roadvib import roughness
+from roadvib.road import roughness
 
 # golden car per unit sprung mass (ASTM E1926-08 §7, WTP-46 appendix)
 K1, K2, C, MU, V = 653.0, 63.3, 6.0, 0.15, 80.0 / 3.6

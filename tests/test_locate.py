@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from roadvib.cli import main
+from roadvib.decisions.locate import locate, response_along
 from roadvib.errors import AnalysisError, ParameterError
-from roadvib.locate import locate, response_along
 from roadvib.profile import Profile
-from roadvib.response import response
+from roadvib.response.spectral import response
 from roadvib.vehicle import load_vehicle
 
 V120 = 120 / 3.6
@@ -130,12 +130,12 @@ def test_comfort_along_energy_average_matches_time_domain(road):
     # along synthesis read the road as straight between samples and met the road's start
     # with its slope, the shipped profile gave +4 % at 40 km/h and +8 % at 120 km/h (and
     # +15 % at 40 km/h against the time domain on the profile's own 0.25 m grid).
-    from roadvib.comfort import time_comfort
-    from roadvib.comfort_along import comfort_along, comfort_outputs
     from roadvib.data import example_profile_path
-    from roadvib.generate import iso8608_profile
     from roadvib.io import read_profile
-    from roadvib.timesim import simulate
+    from roadvib.profile.generate import iso8608_profile
+    from roadvib.response.along import comfort_along, comfort_outputs
+    from roadvib.response.comfort import time_comfort
+    from roadvib.response.timedomain import simulate
 
     if road == "real":  # the whole road: the start is where the closing ramp mattered
         prof = read_profile(example_profile_path()).detrend("linear")

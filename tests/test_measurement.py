@@ -1,4 +1,4 @@
-"""Chord profilometer: transfer function, zeros, forward model (roadvib.measurement)."""
+"""Chord profilometer: transfer function, zeros, forward model (roadvib.profilometer.measurement)."""
 
 from __future__ import annotations
 
@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from roadvib.errors import ParameterError
-from roadvib.measurement import ChordDevice, chord_readings, measure, parse_chord
 from roadvib.profile import Profile
+from roadvib.profilometer.measurement import ChordDevice, chord_readings, measure, parse_chord
 
 
 @pytest.mark.parametrize("a", [0.5, 1.0, 2.5])

@@ -8,10 +8,10 @@ matplotlib.use("Agg")
 
 import numpy as np
 
-from roadvib.measurement import ChordDevice, measure
-from roadvib.plot_measurement import plot_reconstruction, plot_transfer
+from roadvib.plot.measurement import plot_reconstruction, plot_transfer
 from roadvib.profile import Profile
-from roadvib.reconstruct import reconstruct
+from roadvib.profilometer.measurement import ChordDevice, measure
+from roadvib.profilometer.reconstruct import reconstruct
 
 
 def test_plots() -> None:

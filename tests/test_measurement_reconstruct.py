@@ -1,4 +1,4 @@
-"""Reconstruction of the road from chord readings (roadvib.reconstruct)."""
+"""Reconstruction of the road from chord readings (roadvib.profilometer.reconstruct)."""
 
 from __future__ import annotations
 
@@ -7,9 +7,9 @@ import pytest
 import scipy.fft as sfft
 
 from roadvib.errors import AnalysisError, ParameterError
-from roadvib.measurement import ChordDevice, measure
 from roadvib.profile import Profile
-from roadvib.reconstruct import Band, InverseFilter, band_error, reconstruct
+from roadvib.profilometer.measurement import ChordDevice, measure
+from roadvib.profilometer.reconstruct import Band, InverseFilter, band_error, reconstruct
 
 DX = 0.01
 

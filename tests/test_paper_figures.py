@@ -10,11 +10,12 @@ import pytest
 
 matplotlib.use("Agg")
 
-from roadvib import paper_figure, spectrum
+from roadvib import paper_figure
 from roadvib.cli import main
 from roadvib.errors import ParameterError
-from roadvib.generate import paper_undulating_road
-from roadvib.paper_figures import paper_figure_data, paper_highway
+from roadvib.plot.paper_figures import paper_figure_data, paper_highway
+from roadvib.profile.generate import paper_undulating_road
+from roadvib.road import spectrum
 from roadvib.vehicle import load_vehicle
 
 
@@ -51,7 +52,7 @@ def test_road_figures() -> None:
     d15 = paper_figure_data(15)
     assert d15["detail_band_m"] == (20.0, 60.0) and d15["detail_m"].shape == d15["distance_m"].shape
     # the detail view keeps a 34 m wave and removes 300 m and 2 m ones (checked on a sum of sines)
-    from roadvib.plot_profile import band_passed
+    from roadvib.plot.profile import band_passed
     from roadvib.profile import Profile
 
     x = np.arange(0, 600.0, 0.05)

@@ -8,12 +8,12 @@ from importlib.resources import files
 import numpy as np
 import pytest
 
-from roadvib import spectrum
-from roadvib.generate import iso8608_profile
 from roadvib.io import read_profile
 from roadvib.profile import Profile
-from roadvib.response import response
-from roadvib.timesim import simulate
+from roadvib.profile.generate import iso8608_profile
+from roadvib.response.spectral import response
+from roadvib.response.timedomain import simulate
+from roadvib.road import spectrum
 from roadvib.vehicle import load_vehicle
 
 OUTS = ["heave_acceleration", "pitch_acceleration"]
@@ -34,7 +34,7 @@ def car():
 def test_linear_interpolation_keeps_the_power_of_a_periodogram(car) -> None:
     """Circular steady state of a periodic road = Σ |H|² |Z_k|² exactly; the response on the
     record PSD reproduces it (log-log interpolation between scattered bins read 7 % low)."""
-    from roadvib.road_input import RoadSpectrum
+    from roadvib.road.input_spectrum import RoadSpectrum
 
     rng = np.random.default_rng(11)
     dx, n_per = 0.1, 4000

@@ -1,4 +1,4 @@
-"""Tests of roadvib.repair: locality of repairs, the paper's undulating road, grinding,
+"""Tests of roadvib.decisions.repair: locality of repairs, the paper's undulating road, grinding,
 resurfacing, plans that meet their target."""
 
 from __future__ import annotations
@@ -6,12 +6,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from roadvib.condition import road_condition
+from roadvib.decisions.condition import road_condition
+from roadvib.decisions.plan import parse_target, plan
+from roadvib.decisions.repair import Repair, repair_window
 from roadvib.errors import ParameterError
-from roadvib.generate import iso8608_profile, paper_undulating_road
-from roadvib.repair import Repair, repair_window
-from roadvib.repair_plan import parse_target, plan
-from roadvib.spectrum import psd
+from roadvib.profile.generate import iso8608_profile, paper_undulating_road
+from roadvib.road.spectrum import psd
 from roadvib.standards import iso_8608
 
 V120 = 120 / 3.6

@@ -12,10 +12,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from roadvib import roughness
 from roadvib.cli import main
 from roadvib.data import example_profile_path
 from roadvib.io import read_profile
+from roadvib.road import roughness
 
 
 @pytest.fixture(scope="module")
@@ -56,7 +56,7 @@ def test_numbers_match_the_library(report_dir):
     assert data["summary"]["length_m"] == pytest.approx(544.0)
     assert [round(m["undamped_hz"], 2) for m in data["modes"]] == [1.03, 1.88, 11.72, 11.86]
     assert data["comfort"]["a_w_m_s2"] > 0
-    from roadvib.ride_quality import ride_quality
+    from roadvib.road.ride_quality import ride_quality
 
     rq = ride_quality(p, segment_length=100.0)
     np.testing.assert_allclose([s["rn"] for s in data["ride_quality"]["segments"]], rq.rn, rtol=1e-12)
@@ -265,7 +265,7 @@ def test_plan_table_shows_the_windows_the_target_judges(report_dir):
     """The report's before/after table lists the 50 m windows every 25 m that the criterion
     judges, with the same a_v as locate's windows (a second computation), and "met" holds
     for every row after the plan (issue 15: no table row contradicts the verdict)."""
-    from roadvib.locate import locate
+    from roadvib.decisions.locate import locate
 
     rows = json.loads((report_dir / "tables" / "plan_windows.json").read_text())
     rows = rows["rows"] if isinstance(rows, dict) else rows

@@ -7,8 +7,8 @@ import pytest
 from scipy import integrate
 
 from roadvib.errors import AnalysisError, ParameterError
-from roadvib.response import response
-from roadvib.road_input import RoadSpectrum
+from roadvib.response.spectral import response
+from roadvib.road.input_spectrum import RoadSpectrum
 from roadvib.standards import iso_8608
 from roadvib.vehicle import QuarterCar, QuarterCarParams
 
@@ -56,7 +56,7 @@ def test_displacement_against_direct_quadrature():
     assert r.rms_of("heave_acceleration") ** 2 == pytest.approx(ms_a, rel=1e-5)
 
 
-@pytest.mark.filterwarnings("ignore::roadvib.response.ModelValidityWarning")  # class E lifts wheels
+@pytest.mark.filterwarnings("ignore::roadvib.response.spectral.ModelValidityWarning")  # class E lifts wheels
 def test_rms_scales_as_sqrt_gd_n0_exactly():
     ra = response("A", 120 / 3.6)
     for k, c in enumerate("BCDE", start=1):

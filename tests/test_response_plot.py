@@ -6,9 +6,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-from roadvib.locate import locate
-from roadvib.plot_response import plot_locate, plot_response_psd, plot_rms_vs_speed
-from roadvib.response import response
+from roadvib.decisions.locate import locate
+from roadvib.plot.response import plot_locate, plot_response_psd, plot_rms_vs_speed
+from roadvib.response.spectral import response
 from roadvib.vehicle import load_vehicle
 
 
@@ -57,7 +57,7 @@ def test_roundoff_not_drawn():
     import matplotlib.pyplot as plt
     import numpy as np
 
-    from roadvib.plot_response import ROUNDOFF
+    from roadvib.plot.response import ROUNDOFF
 
     r = response("C", [25.0], vehicle="fullcar_sedan", outputs=["roll_acceleration", "heave_acceleration"],
                  coherence="identical")
@@ -72,8 +72,8 @@ def test_critical_speed_figure_marks_every_critical_speed():
     import numpy as np
     import pytest
 
-    from roadvib.critical import critical_speeds
-    from roadvib.plot_vehicle import plot_critical_speeds
+    from roadvib.plot.vehicle import plot_critical_speeds
+    from roadvib.response.critical import critical_speeds
 
     car = load_vehicle()
     rng = (20 / 3.6, 140 / 3.6)

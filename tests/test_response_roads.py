@@ -4,7 +4,7 @@ from __future__ import annotations
 
 
 def test_iso_road_helper_has_the_class_variance(iso_road):
-    from roadvib.road_input import RoadSpectrum
+    from roadvib.road.input_spectrum import RoadSpectrum
 
     z = iso_road("C", 2000.0, 0.05, seed=3)
     expect = RoadSpectrum.iso_class("C").mean_square((0.002, 10.0))

@@ -8,10 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from roadvib import localized, ride_number
 from roadvib.cli import main
 from roadvib.io import read_profile
-from roadvib.straightedge import straightedge  # roadvib.straightedge is the function
+from roadvib.road import localized, ride_number
+from roadvib.road.straightedge import straightedge  # roadvib.road.straightedge is the function
 
 PROFILE_1 = Path(__file__).parent.joinpath("data/real/sorel-iri-profile/profile_1.txt")
 

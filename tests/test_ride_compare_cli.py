@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from roadvib.cli import main
-from roadvib.generate import iso8608_profile
 from roadvib.io import read_profile, write_profile
-from roadvib.roughness import iri
+from roadvib.profile.generate import iso8608_profile
+from roadvib.road.roughness import iri
 
 PROFILE_1 = Path(__file__).parent.joinpath("data/real/sorel-iri-profile/profile_1.txt")
 

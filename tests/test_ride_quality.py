@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from roadvib import localized, profilograph, ride_number
-from roadvib._ride_kernels import runs_outside
 from roadvib.errors import AnalysisError, ParameterError
 from roadvib.profile import Profile
-from roadvib.roughness import continuous_iri_array, iri_segments_array
-from roadvib.straightedge import (  # roadvib.straightedge is the function
+from roadvib.road import localized, profilograph, ride_number
+from roadvib.road._ride_kernels import runs_outside
+from roadvib.road.roughness import continuous_iri_array, iri_segments_array
+from roadvib.road.straightedge import (  # roadvib.road.straightedge is the function
     straightedge,
     straightedge_deviation,
 )
@@ -157,7 +157,7 @@ def test_bad_inputs_are_named() -> None:
 
 
 def test_ride_quality_on_a_window_equals_the_whole_profile() -> None:
-    from roadvib.ride_quality import ride_quality
+    from roadvib.road.ride_quality import ride_quality
 
     dx = 0.05
     rng = np.random.default_rng(8)
@@ -177,7 +177,7 @@ def test_continuous_iri_four_lanes_equal_one_recursion() -> None:
     rng = np.random.default_rng(12)
     y = np.cumsum(rng.normal(0, 2e-3, 16001))  # 4 km: long enough for the lane kernel
     pos, val = continuous_iri_array(y, dx, window=25.0)
-    from roadvib.roughness import rectified_slope
+    from roadvib.road.roughness import rectified_slope
 
     rs = rectified_slope(y, dx)  # one sequential recursion
     c = np.concatenate(([0.0], np.cumsum(rs)))

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from roadvib import roughness
 from roadvib.errors import AnalysisError, ParameterError
 from roadvib.profile import Profile
+from roadvib.road import roughness
 from roadvib.standards import astm_e1926 as e1926
 
 PROFILE_1 = Path(__file__).parent.joinpath("data/real/sorel-iri-profile/profile_1.txt")

@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from roadvib import roughness
 from roadvib.cli import main
+from roadvib.road import roughness
 
 PROFILE_1 = Path(__file__).parent.joinpath("data/real/sorel-iri-profile/profile_1.txt")
 

@@ -7,10 +7,10 @@ from pathlib import Path
 
 import pytest
 
-from roadvib import spectrum
 from roadvib.cli import main
-from roadvib.generate import iso8608_profile, paper_undulating_road
 from roadvib.io import write_profile
+from roadvib.profile.generate import iso8608_profile, paper_undulating_road
+from roadvib.road import spectrum
 
 
 @pytest.fixture(scope="module")

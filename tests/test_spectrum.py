@@ -9,9 +9,9 @@ from hypothesis import strategies as st
 from scipy.signal import detrend as sp_detrend
 from scipy.signal import get_window
 
-from roadvib import spectrum
 from roadvib.errors import AnalysisError, ParameterError
 from roadvib.profile import Profile
+from roadvib.road import spectrum
 from roadvib.standards import iso_8608
 
 
@@ -175,7 +175,7 @@ def test_flat_profile_cannot_be_classified() -> None:
 
 
 def test_paper_undulating_road_shows_its_34m_peak() -> None:
-    from roadvib.generate import paper_undulating_road
+    from roadvib.profile.generate import paper_undulating_road
 
     sp = spectrum.psd(paper_undulating_road(seed=0))
     found = spectrum.peaks(sp)
@@ -184,7 +184,7 @@ def test_paper_undulating_road_shows_its_34m_peak() -> None:
 
 
 def test_generated_iso_roads_classify() -> None:
-    from roadvib.generate import iso8608_profile
+    from roadvib.profile.generate import iso8608_profile
 
     for k, cls in enumerate(iso_8608.CLASSES):
         p = iso8608_profile(1000.0, 0.1, iso_class=cls, seed=k)

@@ -7,11 +7,11 @@ import pytest
 import scipy.integrate
 import scipy.signal
 
-from roadvib.comfort import spectral_comfort, time_comfort
 from roadvib.errors import AnalysisError, ParameterError
-from roadvib.generate import iso8608_profile
 from roadvib.profile import Profile
-from roadvib.timesim import (
+from roadvib.profile.generate import iso8608_profile
+from roadvib.response.comfort import spectral_comfort, time_comfort
+from roadvib.response.timedomain import (
     discretize_foh,
     quasi_static_state,
     road_inputs,

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from roadvib.cli import main
-from roadvib.generate import iso8608_profile
 from roadvib.io import read_profile, write_profile
-from roadvib.timesim import simulate
+from roadvib.profile.generate import iso8608_profile
+from roadvib.response.timedomain import simulate
 from roadvib.vehicle import load_vehicle
 
 

@@ -1,4 +1,4 @@
-"""Tests of roadvib.tuning: closed-form optimum of a base-excited oscillator, constraints,
+"""Tests of roadvib.decisions.tuning: closed-form optimum of a base-excited oscillator, constraints,
 map vs optimiser, Pareto front, sensitivity, tuned TOML."""
 
 from __future__ import annotations
@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
+from roadvib.decisions.tuning import design_map, pareto_front, sensitivity, tune
+from roadvib.decisions.tuning_problem import TuningProblem
 from roadvib.errors import ParameterError
-from roadvib.road_input import RoadSpectrum
-from roadvib.tuning import design_map, pareto_front, sensitivity, tune
-from roadvib.tuning_problem import TuningProblem
+from roadvib.road.input_spectrum import RoadSpectrum
 from roadvib.vehicle import QuarterCar, QuarterCarParams, load_vehicle, write_vehicle_toml
 
 M_BODY, K_SUSP, GD0, N0, V = 300.0, 20000.0, 256e-6, 0.1, 20.0
@@ -104,8 +104,8 @@ def test_constraints_honoured_and_map_agrees(half_problem):
 
 
 def test_weighting_matches_response_and_comfort(half_problem):
-    """J for one road and speed equals roadvib.comfort's spectral a_w at the CG."""
-    from roadvib.comfort import spectral_comfort
+    """J for one road and speed equals roadvib.response.comfort's spectral a_w at the CG."""
+    from roadvib.response.comfort import spectral_comfort
 
     p = TuningProblem("barbosa2012", "C", [25.0], points_per_decade=200)
     aw = p.evaluate(p.start).comfort[0, 0, 0]

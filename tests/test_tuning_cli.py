@@ -8,8 +8,8 @@ import matplotlib
 import numpy as np
 
 from roadvib.cli import main
-from roadvib.generate import paper_undulating_road
 from roadvib.io import write_profile
+from roadvib.profile.generate import paper_undulating_road
 from roadvib.vehicle import load_vehicle
 
 matplotlib.use("Agg")
@@ -60,11 +60,11 @@ def test_plan_cli(tmp_path, capsys):
 
 
 def test_plots_return_axes():
-    from roadvib.plot_decisions import plot_design_map, plot_pareto, plot_repair
-    from roadvib.repair import Repair
-    from roadvib.repair_plan import plan
-    from roadvib.tuning import design_map, pareto_front
-    from roadvib.tuning_problem import TuningProblem
+    from roadvib.decisions.plan import plan
+    from roadvib.decisions.repair import Repair
+    from roadvib.decisions.tuning import design_map, pareto_front
+    from roadvib.decisions.tuning_problem import TuningProblem
+    from roadvib.plot.decisions import plot_design_map, plot_pareto, plot_repair
 
     p = TuningProblem("quarter_barbosa2012", "C", [25.0], travel_limit_m=0.08, points_per_decade=40)
     dm = design_map(p, points=4)

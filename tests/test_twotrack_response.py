@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 
 from roadvib.cli import main
-from roadvib.coherence import generate_two_track
+from roadvib.decisions.locate import locate, response_along
 from roadvib.errors import ParameterError
-from roadvib.locate import locate, response_along
 from roadvib.profile import Profile
-from roadvib.response import response
-from roadvib.timesim import simulate
+from roadvib.response.spectral import response
+from roadvib.response.timedomain import simulate
+from roadvib.road.coherence import generate_two_track
 from roadvib.vehicle import load_vehicle
 
 HP = ["heave_acceleration", "pitch_acceleration"]
@@ -157,7 +157,7 @@ def test_mode_labels_by_kinetic_energy():
 
 
 # the walking-beam bogie's tyre load ratios exceed 1/3 even on this road (ModelValidityWarning)
-@pytest.mark.filterwarnings("ignore::roadvib.response.ModelValidityWarning")
+@pytest.mark.filterwarnings("ignore::roadvib.response.spectral.ModelValidityWarning")
 @pytest.mark.parametrize("name", ["fullcar_sedan", "truck_2axle", "truck_3axle_walking_beam",
                                   "barbosa2012_seat", "fullcar_sedan_seat"])
 def test_analyze_runs_for_vehicles(name):
@@ -178,8 +178,8 @@ def test_analyze_runs_for_vehicles(name):
 
 
 def test_analyze_cli_report_fullcar_seat(tmp_path, capsys):
-    from roadvib import report_content
     from roadvib.data import example_profile_path
+    from roadvib.report import content as report_content
 
     assert "roll_acceleration" in report_content.RESPONSE_PLOT_OUTPUTS
     out = tmp_path / "rep"

@@ -14,34 +14,34 @@ The main job
 Profiles
     :class:`Profile`, :class:`Event`, :func:`read_profile`, :func:`write_profile`
     [:mod:`roadvib.io`], :func:`iso8608_profile`, :func:`paper_undulating_road`
-    [:mod:`roadvib.generate`], :func:`example_profile_path` [:mod:`roadvib.data`]
+    [:mod:`roadvib.profile.generate`], :func:`example_profile_path` [:mod:`roadvib.data`]
 Roughness
-    :func:`iri`, :func:`iri_segments` → :class:`IRISegments` [:mod:`roadvib.roughness`]
+    :func:`iri`, :func:`iri_segments` → :class:`IRISegments` [:mod:`roadvib.road.roughness`]
 Ride quality (ProVAL-style)
     :func:`ride_number_segments` (ASTM E1489), :func:`profilograph_pi` (California
-    profilograph), :func:`localized_roughness`, :func:`roadvib.straightedge.straightedge`, :func:`grind`
+    profilograph), :func:`localized_roughness`, :func:`roadvib.road.straightedge.straightedge`, :func:`grind`
     (diamond grinding with machine limits), :func:`compare_runs` (AASHTO R 56
-    cross-correlation) [:mod:`roadvib.ride_number`, :mod:`roadvib.profilograph`,
-    :mod:`roadvib.localized`, :mod:`roadvib.straightedge`, :mod:`roadvib.grinding`,
-    :mod:`roadvib.compare`]
+    cross-correlation) [:mod:`roadvib.road.ride_number`, :mod:`roadvib.road.profilograph`,
+    :mod:`roadvib.road.localized`, :mod:`roadvib.road.straightedge`, :mod:`roadvib.decisions.grinding`,
+    :mod:`roadvib.profilometer.compare`]
 Spectra
-    :func:`psd` → :class:`SpatialSpectrum`, :func:`classify` (ISO 8608) [:mod:`roadvib.spectrum`]
+    :func:`psd` → :class:`SpatialSpectrum`, :func:`classify` (ISO 8608) [:mod:`roadvib.road.spectrum`]
 Vehicles
     :func:`load_vehicle`, :class:`VehicleModel` (``modes()``, ``frf()``) [:mod:`roadvib.vehicle`]
 Response and comfort
-    :func:`roadvib.response.response` → :class:`Response`,
-    :func:`spectral_comfort` (ISO 2631-1) [:mod:`roadvib.comfort`],
-    :func:`simulate` → :class:`TimeResponse` (time domain) [:mod:`roadvib.timesim`]
+    :func:`roadvib.response.spectral.response` → :class:`Response`,
+    :func:`spectral_comfort` (ISO 2631-1) [:mod:`roadvib.response.comfort`],
+    :func:`simulate` → :class:`TimeResponse` (time domain) [:mod:`roadvib.response.timedomain`]
 Decisions
-    :func:`roadvib.locate.locate` → :class:`LocateResult` (where to repair),
-    :func:`road_condition` [:mod:`roadvib.condition`], :func:`plan` → :class:`PlanResult`
-    [:mod:`roadvib.repair_plan`], :func:`tune` → :class:`TuningResult` with
-    :class:`TuningProblem` [:mod:`roadvib.tuning`]
+    :func:`roadvib.decisions.locate.locate` → :class:`LocateResult` (where to repair),
+    :func:`road_condition` [:mod:`roadvib.decisions.condition`], :func:`plan` → :class:`PlanResult`
+    [:mod:`roadvib.decisions.plan`], :func:`tune` → :class:`TuningResult` with
+    :class:`TuningProblem` [:mod:`roadvib.decisions.tuning`]
 Batch
     :func:`run_batch` → :class:`BatchReport` (a network of files) [:mod:`roadvib.batch`]
 The paper
     :func:`paper_figure` (Barbosa 2012's Figures 5, 7, 13, 15, 17, 19, 23)
-    [:mod:`roadvib.paper_figures`]
+    [:mod:`roadvib.plot.paper_figures`]
 Errors
     :class:`RoadvibError` and its subclasses :class:`ParameterError`,
     :class:`InputFileError`, :class:`AnalysisError` [:mod:`roadvib.errors`]
@@ -63,23 +63,23 @@ __version__ = "0.1.0"
 _LAZY = {
     "analyze": "roadvib.analysis", "AnalysisResult": "roadvib.analysis",
     "read_profile": "roadvib.io", "write_profile": "roadvib.io",
-    "iso8608_profile": "roadvib.generate", "paper_undulating_road": "roadvib.generate",
+    "iso8608_profile": "roadvib.profile.generate", "paper_undulating_road": "roadvib.profile.generate",
     "example_profile_path": "roadvib.data",
-    "iri": "roadvib.roughness", "iri_segments": "roadvib.roughness", "IRISegments": "roadvib.roughness",
-    "psd": "roadvib.spectrum", "classify": "roadvib.spectrum", "SpatialSpectrum": "roadvib.spectrum",
+    "iri": "roadvib.road.roughness", "iri_segments": "roadvib.road.roughness", "IRISegments": "roadvib.road.roughness",
+    "psd": "roadvib.road.spectrum", "classify": "roadvib.road.spectrum", "SpatialSpectrum": "roadvib.road.spectrum",
     "load_vehicle": "roadvib.vehicle", "VehicleModel": "roadvib.vehicle",
-    "Response": "roadvib.response",
-    "spectral_comfort": "roadvib.comfort",
-    "simulate": "roadvib.timesim", "TimeResponse": "roadvib.timesim",
-    "LocateResult": "roadvib.locate",
-    "road_condition": "roadvib.condition",
-    "plan": "roadvib.repair_plan", "PlanResult": "roadvib.repair_plan",
-    "tune": "roadvib.tuning", "TuningResult": "roadvib.tuning", "TuningProblem": "roadvib.tuning_problem",
+    "Response": "roadvib.response.spectral",
+    "spectral_comfort": "roadvib.response.comfort",
+    "simulate": "roadvib.response.timedomain", "TimeResponse": "roadvib.response.timedomain",
+    "LocateResult": "roadvib.decisions.locate",
+    "road_condition": "roadvib.decisions.condition",
+    "plan": "roadvib.decisions.plan", "PlanResult": "roadvib.decisions.plan",
+    "tune": "roadvib.decisions.tuning", "TuningResult": "roadvib.decisions.tuning", "TuningProblem": "roadvib.decisions.tuning_problem",
     "run_batch": "roadvib.batch", "BatchReport": "roadvib.batch",
-    "paper_figure": "roadvib.paper_figures",
-    "ride_number_segments": "roadvib.ride_number", "profilograph_pi": "roadvib.profilograph",
-    "localized_roughness": "roadvib.localized",
-    "grind": "roadvib.grinding", "compare_runs": "roadvib.compare",
+    "paper_figure": "roadvib.plot.paper_figures",
+    "ride_number_segments": "roadvib.road.ride_number", "profilograph_pi": "roadvib.road.profilograph",
+    "localized_roughness": "roadvib.road.localized",
+    "grind": "roadvib.decisions.grinding", "compare_runs": "roadvib.profilometer.compare",
 }
 """Documented name → the module it is imported from on first use."""
 
@@ -144,23 +144,23 @@ def __dir__() -> list[str]:
 if TYPE_CHECKING:  # the same names for type checkers and editors
     from roadvib.analysis import AnalysisResult, analyze
     from roadvib.batch import BatchReport, run_batch
-    from roadvib.comfort import spectral_comfort
-    from roadvib.compare import compare_runs
-    from roadvib.condition import road_condition
     from roadvib.data import example_profile_path
-    from roadvib.generate import iso8608_profile, paper_undulating_road
-    from roadvib.grinding import grind
+    from roadvib.decisions.condition import road_condition
+    from roadvib.decisions.grinding import grind
+    from roadvib.decisions.locate import LocateResult
+    from roadvib.decisions.plan import PlanResult, plan
+    from roadvib.decisions.tuning import TuningResult, tune
+    from roadvib.decisions.tuning_problem import TuningProblem
     from roadvib.io import read_profile, write_profile
-    from roadvib.localized import localized_roughness
-    from roadvib.locate import LocateResult
-    from roadvib.paper_figures import paper_figure
-    from roadvib.profilograph import profilograph_pi
-    from roadvib.repair_plan import PlanResult, plan
-    from roadvib.response import Response
-    from roadvib.ride_number import ride_number_segments
-    from roadvib.roughness import IRISegments, iri, iri_segments
-    from roadvib.spectrum import SpatialSpectrum, classify, psd
-    from roadvib.timesim import TimeResponse, simulate
-    from roadvib.tuning import TuningResult, tune
-    from roadvib.tuning_problem import TuningProblem
+    from roadvib.plot.paper_figures import paper_figure
+    from roadvib.profile.generate import iso8608_profile, paper_undulating_road
+    from roadvib.profilometer.compare import compare_runs
+    from roadvib.response.comfort import spectral_comfort
+    from roadvib.response.spectral import Response
+    from roadvib.response.timedomain import TimeResponse, simulate
+    from roadvib.road.localized import localized_roughness
+    from roadvib.road.profilograph import profilograph_pi
+    from roadvib.road.ride_number import ride_number_segments
+    from roadvib.road.roughness import IRISegments, iri, iri_segments
+    from roadvib.road.spectrum import SpatialSpectrum, classify, psd
     from roadvib.vehicle import VehicleModel, load_vehicle

@@ -19,20 +19,20 @@ from typing import Any
 
 import numpy as np
 
-from roadvib import comfort as _comfort
-from roadvib import condition as _condition
-from roadvib import critical as _critical
-from roadvib import locate as _locate
-from roadvib import repair_plan as _repair_plan
-from roadvib import response as _response
-from roadvib import road_input as _road_input
-from roadvib import roughness as _roughness
-from roadvib import spectrum as _spectrum
+from roadvib.decisions import condition as _condition
+from roadvib.decisions import locate as _locate
+from roadvib.decisions import plan as _repair_plan
 from roadvib.errors import AnalysisError, ParameterError
-from roadvib.frf import FRF
 from roadvib.profile import Profile
+from roadvib.response import comfort as _comfort
+from roadvib.response import critical as _critical
+from roadvib.response import spectral as _response
+from roadvib.road import input_spectrum as _road_input
+from roadvib.road import roughness as _roughness
+from roadvib.road import spectrum as _spectrum
 from roadvib.serialize import to_jsonable
 from roadvib.vehicle import VehicleModel, load_vehicle
+from roadvib.vehicle.frf import FRF
 
 __all__ = ["DEFAULT_SPEED_M_S", "DEFAULT_SWEEP_M_S", "AnalysisResult", "analyze", "plan_road"]
 
@@ -57,13 +57,13 @@ class AnalysisResult:
     speed_m_s
         Design speed, m/s.
     iri
-        Segment IRI (:class:`roadvib.roughness.IRISegments`).
+        Segment IRI (:class:`roadvib.road.roughness.IRISegments`).
     spectrum
-        Displacement PSD of every track (:class:`roadvib.spectrum.SpatialSpectrum`).
+        Displacement PSD of every track (:class:`roadvib.road.spectrum.SpatialSpectrum`).
     iso8608
-        ISO 8608 fit per track name (:class:`roadvib.spectrum.ISO8608Fit`).
+        ISO 8608 fit per track name (:class:`roadvib.road.spectrum.ISO8608Fit`).
     peaks
-        Spectral signature per track name (list of :class:`roadvib.spectrum.Peak`).
+        Spectral signature per track name (list of :class:`roadvib.road.spectrum.Peak`).
     modes
         Modal analysis of the vehicle.
     frf
@@ -81,12 +81,12 @@ class AnalysisResult:
     contributions
         Road-wavelength band contributions at the design speed.
     locate
-        Sections to repair (:class:`roadvib.locate.LocateResult`).
+        Sections to repair (:class:`roadvib.decisions.locate.LocateResult`).
     plan
-        Repair plan at the design speed (:class:`roadvib.repair_plan.PlanResult`).
+        Repair plan at the design speed (:class:`roadvib.decisions.plan.PlanResult`).
     ride
         Ride Number, profilograph PI and localized-roughness counts per segment
-        (:class:`roadvib.ride_quality.RideQuality`).
+        (:class:`roadvib.road.ride_quality.RideQuality`).
     provenance
         Inputs and versions.
     """
@@ -231,7 +231,7 @@ class AnalysisResult:
         ``response`` and ``plan``) the figure is drawn there and the figure holding the
         axes is returned.
         """
-        from roadvib import report_content
+        from roadvib.report import content as report_content
 
         if kind not in report_content.KINDS:
             raise ParameterError("kind", f"unknown plot kind {kind!r}; choose from {', '.join(report_content.KINDS)}")
@@ -249,8 +249,8 @@ class AnalysisResult:
 
     def report(self, outdir: str | Path) -> Path:
         """Write the HTML report, figures and tables into ``outdir``; return ``report.html``'s path."""
-        from roadvib import report_content
-        from roadvib.report import write_report
+        from roadvib.report import content as report_content
+        from roadvib.report.html import write_report
 
         return write_report(report_content.build(self), outdir)
 
@@ -311,7 +311,7 @@ def analyze(
         Options passed to :func:`roadvib.io.read_profile`.
     plan_target
         The criterion of "to repair", also the plan's target
-        (:class:`roadvib.condition.PlanTarget` or its text, e.g. ``"av<=0.315"`` or
+        (:class:`roadvib.decisions.condition.PlanTarget` or its text, e.g. ``"av<=0.315"`` or
         ``"av<=0.315,max_iri<=2.7"``). Default: every window's ISO 2631-1 comfort value
         ``a_v`` at the design speed at most 0.315 m/s² (Annex C "not uncomfortable"), an
         absolute limit, so a smooth road has nothing to repair.
@@ -346,7 +346,7 @@ def analyze(
     model = load_vehicle(vehicle)
     step("roughness (IRI)")
     iri = _roughness.iri_segments(profile, segment_length=segment_length_m, half_car=profile.n_tracks >= 2)
-    from roadvib.ride_quality import ride_quality
+    from roadvib.road.ride_quality import ride_quality
 
     ride = ride_quality(profile, segment_length=segment_length_m)
     step("spectrum (PSD, ISO 8608)")
@@ -413,7 +413,7 @@ def plan_road(
     """The repair plan of a road, as ``roadvib analyze`` and ``roadvib plan`` both make it.
 
     The criterion judges windows of ``window_m`` every half window (the windows of
-    :func:`roadvib.locate.locate`): the comfort value ``a_v`` (or ``a_w``) of every such
+    :func:`roadvib.decisions.locate.locate`): the comfort value ``a_v`` (or ``a_w``) of every such
     window must meet the target at every speed. The plan's segments are the half windows
     (``window_m / 2``), which is also the segment of an IRI limit (``max_iri``).
 
@@ -424,7 +424,7 @@ def plan_road(
     speeds_m_s
         Design speed(s), m/s.
     target
-        :class:`~roadvib.condition.PlanTarget` or its text (default ``av<=0.315``).
+        :class:`~roadvib.decisions.condition.PlanTarget` or its text (default ``av<=0.315``).
     vehicle
         Vehicle name, TOML path or model (default ``barbosa2012``).
     window_m
@@ -432,7 +432,7 @@ def plan_road(
     band
         Spatial band of the response, cycles/m.
     candidates
-        Repairs to choose from (default: located, see :func:`roadvib.repair_plan.candidate_repairs`).
+        Repairs to choose from (default: located, see :func:`roadvib.decisions.plan.candidate_repairs`).
     cost_per_m
         Cost per repaired metre, one value or ``{method: value}``.
     traffic
@@ -440,11 +440,11 @@ def plan_road(
     strategy
         ``"greedy"`` or ``"exact"``.
     located
-        A :func:`roadvib.locate.locate` result of this road with these windows, to reuse.
+        A :func:`roadvib.decisions.locate.locate` result of this road with these windows, to reuse.
 
     Returns
     -------
-    roadvib.repair_plan.PlanResult
+    roadvib.decisions.plan.PlanResult
     """
     if not (np.isfinite(window_m) and window_m > 0):
         raise ParameterError("window", f"must be > 0 m, got {window_m!r}")

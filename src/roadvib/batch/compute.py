@@ -2,12 +2,12 @@
 
 :func:`compute_file` reads one profile, checks it and computes per segment
 
-* IRI of the left and right tracks and their mean (MRI), m/km (:mod:`roadvib.roughness`);
-* ISO 8608 class and fitted Gd(n0) per track (:mod:`roadvib.spectrum`);
+* IRI of the left and right tracks and their mean (MRI), m/km (:mod:`roadvib.road.roughness`);
+* ISO 8608 class and fitted Gd(n0) per track (:mod:`roadvib.road.spectrum`);
 * long-wave content: RMS elevation in the configured wavelength band (default 30–100 m),
   mm, per track;
 * the spectral response RMS of each configured vehicle at each configured speed and its
-  ISO 2631-1 comfort (:mod:`roadvib.response`, :mod:`roadvib.comfort`);
+  ISO 2631-1 comfort (:mod:`roadvib.response.spectral`, :mod:`roadvib.response.comfort`);
 * repair flags from the configured thresholds.
 
 The first two tracks are taken as left and right (a one-track profile has no right
@@ -43,8 +43,8 @@ import pyarrow as pa
 from roadvib.batch.config import BatchConfig
 from roadvib.batch.inputs import FileTask, input_identity
 from roadvib.errors import AnalysisError, InputFileError, RoadvibError
-from roadvib.plausibility import check_iri_sampling
 from roadvib.profile import Profile
+from roadvib.road.plausibility import check_iri_sampling
 
 __all__ = ["FileResult", "compute_file", "segment_grid"]
 
@@ -163,7 +163,7 @@ def _check(profile: Profile, config: BatchConfig, task: FileTask) -> None:
 
 # ---------------------------------------------------------------------- stages
 def _iri(profile: Profile, config: BatchConfig, start: np.ndarray) -> dict[str, np.ndarray] | None:
-    rough = _optional("roadvib.roughness")
+    rough = _optional("roadvib.road.roughness")
     if rough is None:
         return None
     two = profile if profile.n_tracks <= 2 else profile.select(0, 1)  # no copy when <= 2
@@ -181,7 +181,7 @@ def _ride(chunk: Profile, start: np.ndarray, end: np.ndarray, cols: dict[str, An
           sl: slice) -> None:
     """Ride Number, profilograph PI0 (in/mi) and localized-roughness counts of the chunk's
     segments ``[start, end)`` into ``cols[...][sl]`` (the overlap feeds the filters)."""
-    ride = _optional("roadvib.ride_quality")
+    ride = _optional("roadvib.road.ride_quality")
     two = chunk if chunk.n_tracks <= 2 else chunk.select(0, 1)
     res = ride.ride_quality(two, bounds=(start, end))
     cols["rn"][sl] = res.rn
@@ -209,9 +209,9 @@ def _band_rms_mm(chunk: Profile, band_m: tuple[float, float], lo: np.ndarray, hi
 
 def _segment_spectra(chunk: Profile, config: BatchConfig, start: np.ndarray, end: np.ndarray
                      ) -> list[Any] | None:
-    """Displacement PSD (:func:`roadvib.spectrum.psd`) of each segment ``[start, end]`` of
+    """Displacement PSD (:func:`roadvib.road.spectrum.psd`) of each segment ``[start, end]`` of
     ``chunk``, or ``None`` when the spectrum module is not available."""
-    spec = _optional("roadvib.spectrum")
+    spec = _optional("roadvib.road.spectrum")
     if spec is None:
         return None
     longest = 1.0 / config.bands.response_cycles_per_m[0]
@@ -229,7 +229,7 @@ def _long_enough(a: float, b: float, config: BatchConfig) -> bool:
 
 def _iso8608(spectra: list[Any]) -> dict[str, Any]:
     """ISO 8608 class and Gd(n0) (w = 2, m³) of the left and right tracks of each spectrum."""
-    spec = importlib.import_module("roadvib.spectrum")
+    spec = importlib.import_module("roadvib.road.spectrum")
     cls: list[list[str | None]] = [[None] * len(spectra) for _ in range(2)]
     g0 = np.full((2, len(spectra)), np.nan)
     for j, sp in enumerate(spectra):
@@ -259,8 +259,8 @@ def _response(chunk: Profile, config: BatchConfig, models: dict[str, Any], seg0:
     comfort by the spectral method on each segment's own PSD; return the worst a_w
     (m/s², NaN without the comfort module) per segment. The seconds spent in the comfort
     evaluation are added to ``timings["comfort"]``."""
-    resp_mod = importlib.import_module("roadvib.response")
-    comfort = _optional("roadvib.comfort")
+    resp_mod = importlib.import_module("roadvib.response.spectral")
+    comfort = _optional("roadvib.response.comfort")
     speeds = np.asarray(config.speeds_m_s)
     band = config.bands.response_cycles_per_m
     aw_max = np.full(start.size, np.nan)
@@ -296,9 +296,9 @@ def _response(chunk: Profile, config: BatchConfig, models: dict[str, Any], seg0:
 
 def _locate(chunk: Profile, config: BatchConfig, models: dict[str, Any], start: np.ndarray,
             end: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Segments overlapping a section flagged by :func:`roadvib.locate.locate` (any vehicle,
+    """Segments overlapping a section flagged by :func:`roadvib.decisions.locate.locate` (any vehicle,
     highest speed, left track) and the dominant wavelength (m) of the best such section."""
-    loc_mod = importlib.import_module("roadvib.locate")
+    loc_mod = importlib.import_module("roadvib.decisions.locate")
     flag = np.zeros(start.size, bool)
     wavelength = np.full(start.size, np.nan)
     best = np.full(start.size, -np.inf)
@@ -404,19 +404,19 @@ def _analyse(profile: Profile, config: BatchConfig, task: FileTask, result: File
 
     iri = staged("iri", lambda: _iri(profile, config, start))
     if iri is None:
-        result.skipped.append("iri (roadvib.roughness not available)")
+        result.skipped.append("iri (roadvib.road.roughness not available)")
     else:
         cols.update(iri)
-    have_ride = _optional("roadvib.ride_quality") is not None
+    have_ride = _optional("roadvib.road.ride_quality") is not None
     if have_ride:
         cols.update({"rn": np.full(nseg, np.nan), "pi0_in_per_mi": np.full(nseg, np.nan),
                      "localized_roughness_events": np.zeros(nseg, np.int64)})
     else:
-        result.skipped.append("ride (roadvib.ride_quality not available)")
+        result.skipped.append("ride (roadvib.road.ride_quality not available)")
 
-    have_spec = _optional("roadvib.spectrum") is not None
-    have_resp = _optional("roadvib.response") is not None
-    have_comfort = have_resp and _optional("roadvib.comfort") is not None
+    have_spec = _optional("roadvib.road.spectrum") is not None
+    have_resp = _optional("roadvib.response.spectral") is not None
+    have_comfort = have_resp and _optional("roadvib.response.comfort") is not None
     for mod, ok in (("spectrum", have_spec), ("response", have_resp), ("comfort", have_comfort)):
         if not ok:
             result.skipped.append(f"{mod} (roadvib.{mod} not available)")

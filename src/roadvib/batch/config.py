@@ -42,7 +42,7 @@ import pydantic
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from roadvib.errors import InputFileError, ParameterError, format_validation_error
-from roadvib.toml_file import read_toml
+from roadvib.io.toml_file import read_toml
 from roadvib.units import parse_length, parse_speeds
 
 __all__ = ["Bands", "BatchConfig", "Locate", "ReadOptions", "Thresholds", "load_config"]
@@ -105,7 +105,7 @@ class Thresholds(BaseModel):
 
 
 class Locate(BaseModel):
-    """Optional moving-window localisation (:func:`roadvib.locate.locate`) per file.
+    """Optional moving-window localisation (:func:`roadvib.decisions.locate.locate`) per file.
 
     Off by default: it costs about ten times the rest of the analysis. When on, each
     vehicle is run at the highest configured speed over the left track, and segments that

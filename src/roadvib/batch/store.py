@@ -276,7 +276,7 @@ def _reason(exc: BaseException) -> str:
 
 
 def _csv(names: Sequence[str], rows: Sequence[Mapping[str, Any]]) -> str:
-    from roadvib.csv_text import safe_cell  # text cells never read as spreadsheet formulas
+    from roadvib.io.csv_text import safe_cell  # text cells never read as spreadsheet formulas
 
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=list(names), extrasaction="ignore", lineterminator="\n")

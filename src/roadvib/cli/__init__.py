@@ -44,7 +44,7 @@ finish_commands(app)
 def _show_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,
                   file: Any = None, line: str | None = None) -> None:
     """One line per warning on stderr: ``roadvib: warning: …`` (no source path or line)."""
-    from roadvib.quality import DataWarning
+    from roadvib.profile.quality import DataWarning
 
     text = " ".join(str(message).split())
     if not issubclass(category, DataWarning):

@@ -110,7 +110,7 @@ def demo_cmd(
     Example: roadvib demo -o roadvib-demo
     """
     from roadvib.data import example_profile_path
-    from roadvib.generate import paper_undulating_road
+    from roadvib.profile.generate import paper_undulating_road
 
     t0 = time.perf_counter()
     runs = [

@@ -44,7 +44,7 @@ def coherence_cmd(
 
     Example: roadvib coherence survey.csv --tracks left,right --segment 200m --plot coh.png
     """
-    from roadvib.coherence import TwoTrackSpectrum, two_track_spectrum
+    from roadvib.road.coherence import TwoTrackSpectrum, two_track_spectrum
 
     names = [t.strip() for t in tracks.split(",")]
     if len(names) != 2:
@@ -64,10 +64,10 @@ def coherence_cmd(
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        from roadvib.plot_coherence import coherence as plot_coh
+        from roadvib.plot.coherence import coherence as plot_coh
 
         ax = plot_coh(spec, model=model, label=profile.name or "measured")
-        from roadvib.figure_file import save_figure
+        from roadvib.io.figure_file import save_figure
 
         save_figure(ax.figure, plot, dpi=120)
         plt.close(ax.figure)

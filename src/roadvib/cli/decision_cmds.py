@@ -22,8 +22,8 @@ from roadvib.cli.app import (
 from roadvib.cli.progress import progress_status
 from roadvib.cli.reading import ReadOptions, reads_profile
 from roadvib.cli.vehicle_cmds import VEHICLE_HELP
-from roadvib.csv_text import frame_csv_text
 from roadvib.errors import ParameterError
+from roadvib.io.csv_text import frame_csv_text
 from roadvib.units import parse_length, parse_speeds
 from roadvib.vehicle import DEFAULT_VEHICLE
 
@@ -99,8 +99,8 @@ def tune_cmd(
 
     Example: roadvib tune --vehicle barbosa2012 --iso-class C --speeds 40..130km/h -o tuned/
     """
-    from roadvib.tuning import design_map, tune
-    from roadvib.tuning_problem import TuningProblem, read_bounds_toml
+    from roadvib.decisions.tuning import design_map, tune
+    from roadvib.decisions.tuning_problem import TuningProblem, read_bounds_toml
     from roadvib.vehicle import load_vehicle, write_vehicle_toml
 
     roads: list = [read.read(p) for p in (profiles or [])] + [c.strip().upper() for c in iso_class]
@@ -121,7 +121,7 @@ def tune_cmd(
         toml_path = write_vehicle_toml(result.vehicle, out / f"{result.vehicle.name}.toml")
         data["vehicle_toml"] = str(toml_path)
         from roadvib.io.atomic import write_text_atomic
-        from roadvib.plot_decisions import plot_design_map, plot_pareto
+        from roadvib.plot.decisions import plot_design_map, plot_pareto
 
         stiff = [v for v in problem.variables if "stiffness" in v]
         damp = [v for v in problem.variables if "damping" in v]
@@ -194,7 +194,7 @@ def plan_cmd(
     Example: roadvib plan road.csv --speed 120km/h --target "aw<=0.2" --cost-per-m 85 -o plan/
     """
     from roadvib.analysis import plan_road
-    from roadvib.repair_plan import candidate_repairs, parse_target
+    from roadvib.decisions.plan import candidate_repairs, parse_target
     from roadvib.vehicle import load_vehicle
 
     if strategy not in ("greedy", "exact"):
@@ -230,7 +230,7 @@ def plan_cmd(
     if out is not None:
         from roadvib.io import write_profile
         from roadvib.io.atomic import write_text_atomic
-        from roadvib.plot_decisions import plot_repair
+        from roadvib.plot.decisions import plot_repair
 
         write_text_atomic(out / "plan.json", json.dumps(to_jsonable(data), indent=2) + "\n")
         write_text_atomic(out / "candidates.csv", frame_csv_text(frame))

@@ -1,4 +1,4 @@
-"""``roadvib figure``: the paper's figures, one by one (:mod:`roadvib.paper_figures`)."""
+"""``roadvib figure``: the paper's figures, one by one (:mod:`roadvib.plot.paper_figures`)."""
 
 from __future__ import annotations
 
@@ -32,7 +32,7 @@ def figure_cmd(
     import matplotlib.pyplot as plt
 
     from roadvib.io.atomic import write_bytes_atomic
-    from roadvib.paper_figures import PAPER_FIGURES, paper_figure
+    from roadvib.plot.paper_figures import PAPER_FIGURES, paper_figure
 
     key = name.strip().lower()
     if not key.startswith("paper-") or not key[6:].isdigit() or int(key[6:]) not in PAPER_FIGURES:

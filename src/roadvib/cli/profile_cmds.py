@@ -21,7 +21,7 @@ __all__ = ["profile_summary"]
 
 def profile_summary(profile: Profile, *, spikes: bool = True) -> dict[str, Any]:
     """What ``roadvib info`` reports about a profile, as a JSON-ready dict (SI units)."""
-    from roadvib.quality import find_gaps, find_spikes
+    from roadvib.profile.quality import find_gaps, find_spikes
 
     gaps = find_gaps(profile)
     tracks = []
@@ -186,8 +186,8 @@ def generate_cmd(
 
     Example: roadvib generate --iso-class C --length 2000m --dx 0.05m --seed 1 -o road.csv
     """
-    from roadvib.generate import add_bump, add_undulation, iso8608_profile
     from roadvib.io import write_profile
+    from roadvib.profile.generate import add_bump, add_undulation, iso8608_profile
 
     b = None
     if band is not None:

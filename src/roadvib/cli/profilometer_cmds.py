@@ -41,7 +41,7 @@ def _write(profile, path: Path) -> None:
 
 
 def _device(chord: str, weights: str | None):
-    from roadvib.measurement import parse_chord
+    from roadvib.profilometer.measurement import parse_chord
 
     return parse_chord(chord, weights=weights)
 
@@ -131,7 +131,7 @@ def measure_cmd(
 
     Example: roadvib profilometer measure road.csv --chord -1m,1m --noise 1e-5m -o readings.csv
     """
-    from roadvib.measurement import measure
+    from roadvib.profilometer.measurement import measure
 
     dev = _device(chord, weights)
     sigma = parse_length(noise, name="--noise", positive=False)
@@ -173,7 +173,7 @@ def reconstruct_cmd(
 
     Example: roadvib profilometer reconstruct readings.csv --chord -1m,1m --max-wavelength 100m --noise 1e-5m --resample 0.5m -o profile.csv
     """
-    from roadvib.reconstruct import reconstruct
+    from roadvib.profilometer.reconstruct import reconstruct
     from roadvib.standards.iso_8608 import gd_n0_of_class
 
     dev = _device(chord, weights)

@@ -26,9 +26,9 @@ from typing import Any
 import typer
 
 from roadvib.errors import ParameterError
-from roadvib.plausibility import ImplausibleProfileError
 from roadvib.profile import Profile
-from roadvib.quality import DataWarning
+from roadvib.road.plausibility import ImplausibleProfileError
+from roadvib.profile.quality import DataWarning
 from roadvib.units import parse_length
 
 __all__ = ["READ_OPTION_NAMES", "ReadOptions", "read_profile_option", "reads_profile"]

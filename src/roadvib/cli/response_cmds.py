@@ -99,10 +99,14 @@ def response_cmd(
     *,
     read: ReadOptions,
 ) -> None:
-    from roadvib.comfort import spectral_comfort
-    from roadvib.critical import critical_speeds, harmful_wavelengths, wavelength_contributions
-    from roadvib.response import response
-    from roadvib.road_input import COHERENCE_MODELS, RoadSpectrum
+    from roadvib.response.comfort import spectral_comfort
+    from roadvib.response.critical import (
+        critical_speeds,
+        harmful_wavelengths,
+        wavelength_contributions,
+    )
+    from roadvib.response.spectral import response
+    from roadvib.road.input_spectrum import COHERENCE_MODELS, RoadSpectrum
     from roadvib.vehicle import load_vehicle
 
     given = [x is not None for x in (profile, iso_class, gd_n0)]
@@ -236,7 +240,7 @@ def locate_cmd(
     *,
     read: ReadOptions,
 ) -> None:
-    from roadvib.locate import locate
+    from roadvib.decisions.locate import locate
 
     prof = read.read(profile)
     res = locate(

@@ -14,8 +14,8 @@ import typer
 
 from roadvib.cli.app import EXIT_FOUND_PROBLEMS, Format, app, emit, format_option, output_option
 from roadvib.cli.reading import ReadOptions, reads_profile
-from roadvib.csv_text import csv_text
 from roadvib.errors import AnalysisError, ParameterError
+from roadvib.io.csv_text import csv_text
 from roadvib.units import m_per_km_from_in_per_mi, parse_length
 
 __all__ = ["localized_cmd", "parse_iri_value", "ride_columns", "straightedge_cmd"]
@@ -47,8 +47,8 @@ def ride_columns(profile: Any, out: dict[str, Any], *, segment_length: float,
     ``pi_in_per_mi``/``pi_mm_per_km`` (one value per blanking band 0, 0.1, 0.2 in; ``None``
     when the profile is shorter than the 25 ft profilograph) and per track ``bumps``.
     """
-    from roadvib.profilograph import BLANKING_BANDS_M, profilograph_pi
-    from roadvib.ride_number import ride_number_segments
+    from roadvib.road.profilograph import BLANKING_BANDS_M, profilograph_pi
+    from roadvib.road.ride_number import ride_number_segments
 
     rn = ride_number_segments(profile, segment_length=segment_length)
     out["rn"] = rn.rn_overall
@@ -71,7 +71,7 @@ def _save_tracks_figure(results: list[Any], path: Path) -> None:
     """One panel per track result (its ``plot(ax=…)``), saved atomically to ``path``."""
     from matplotlib.figure import Figure
 
-    from roadvib.figure_file import save_figure
+    from roadvib.io.figure_file import save_figure
 
     fig = Figure(figsize=(8, 2.6 * len(results) + 0.8), layout="constrained")
     for r, ax in zip(results, fig.subplots(len(results), 1, squeeze=False)[:, 0], strict=True):
@@ -120,7 +120,7 @@ def localized_cmd(
     *,
     read: ReadOptions,
 ) -> int:
-    from roadvib.localized import localized_roughness
+    from roadvib.road.localized import localized_roughness
 
     b = parse_length(base, name="--base")
     thr = parse_iri_value(threshold, name="--threshold")
@@ -172,7 +172,7 @@ def straightedge_cmd(
     *,
     read: ReadOptions,
 ) -> int:
-    from roadvib.straightedge import straightedge
+    from roadvib.road.straightedge import straightedge
 
     le = parse_length(length, name="--length")
     thr = parse_length(threshold, name="--threshold")

@@ -13,8 +13,8 @@ import typer
 
 from roadvib.cli.app import EXIT_FOUND_PROBLEMS, Format, app, emit, format_option, output_option
 from roadvib.cli.reading import ReadOptions, reads_profile
-from roadvib.csv_text import csv_text
 from roadvib.errors import ParameterError
+from roadvib.io.csv_text import csv_text
 from roadvib.units import in_per_mi_from_m_per_km, parse_length
 
 __all__ = ["compare_cmd", "grind_cmd"]
@@ -62,7 +62,7 @@ def grind_cmd(
     *,
     read: ReadOptions,
 ) -> None:
-    from roadvib.grinding import grind, parse_grind_target
+    from roadvib.decisions.grinding import grind, parse_grind_target
 
     def opt_len(text: str, name: str) -> float | None:
         return None if text.strip().lower() == "none" else parse_length(text, name=name)
@@ -144,7 +144,7 @@ def compare_cmd(
     *,
     read: ReadOptions,
 ) -> int:
-    from roadvib.compare import compare_runs
+    from roadvib.profilometer.compare import compare_runs
 
     if len(runs) + (reference is not None) < 2:
         raise ParameterError("RUN", "give two runs or more, or one run and --reference REF")
@@ -171,7 +171,7 @@ def compare_cmd(
                             "reference": None if reference is None else str(reference),
                             "passed": all(r.passed for r in results), "tracks": per_track}
     if plot is not None:
-        from roadvib.figure_file import save_figure
+        from roadvib.io.figure_file import save_figure
 
         save_figure(results[0].plot(), plot, dpi=120)
 

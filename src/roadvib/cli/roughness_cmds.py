@@ -39,7 +39,7 @@ def _parse_classes(text: str | None) -> list[tuple[float, str]] | None:
 def iri_report(profile: Any, *, segment_length: float, half_car: bool = False,
                classes: list[tuple[float, str]] | None = None) -> dict[str, Any]:
     """JSON-ready IRI result of ``roadvib iri`` (m/km, with in/mi copies)."""
-    from roadvib.roughness import classify_iri, iri_segments
+    from roadvib.road.roughness import classify_iri, iri_segments
 
     r = iri_segments(profile, segment_length=segment_length, half_car=half_car)
     tracks = []
@@ -129,7 +129,7 @@ def iri_cmd(
         for j, s in enumerate(data["tracks"][0]["segments"]):
             vals = [f"{tr['segments'][j]['iri_m_per_km']:.3f}" for tr in data["tracks"]]
             mri = float(data["mri_segments_m_per_km"][j])
-            from roadvib.roughness import classify_iri
+            from roadvib.road.roughness import classify_iri
 
             end = f"{s['end_m']:.2f}" + (" (partial)" if s["partial"] else "")
             rn, pi0 = data["rn_segments"][j], data["tracks"][0]["segments"][j].get("pi_in_per_mi")
@@ -142,7 +142,7 @@ def iri_cmd(
             Console().print(f"HRI (half car): {data['hri_m_per_km']:.3f} m/km")
 
     def csv() -> str:
-        from roadvib.csv_text import csv_text
+        from roadvib.io.csv_text import csv_text
 
         def row(tr: dict[str, Any], j: int, s: dict[str, Any]) -> list[Any]:
             pis = s.get("pi_in_per_mi") or ["", "", ""]
@@ -161,8 +161,8 @@ def iri_cmd(
 
 def psd_report(spec: Any, *, fraction: int = 3, profile: Any = None) -> dict[str, Any]:
     """JSON-ready result of ``roadvib psd``: valid-band PSD, ISO 8608 fit and peaks per track
-    (with ``profile``, the two-resolution :func:`roadvib.spectrum.signature`)."""
-    from roadvib.spectrum import classify, peaks, signature
+    (with ``profile``, the two-resolution :func:`roadvib.road.spectrum.signature`)."""
+    from roadvib.road.spectrum import classify, peaks, signature
 
     v = spec.valid & (spec.n > 0)
     fits = classify(spec, fraction=fraction)
@@ -217,12 +217,12 @@ def psd_cmd(
     *,
     read: ReadOptions,
 ) -> None:
-    from roadvib.spectrum import psd
+    from roadvib.road.spectrum import psd
 
     if bands not in (1, 3):
         raise ParameterError("--bands", f"must be 1 or 3, got {bands}")
     if plot is not None:
-        from roadvib.figure_file import figure_format
+        from roadvib.io.figure_file import figure_format
 
         figure_format(plot)
     lmax = parse_length(longest, name="--longest")
@@ -272,14 +272,14 @@ def _save_plot(spec: Any, data: dict[str, Any], path: Path, bands: int) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from roadvib.plot_spectrum import plot_psd
-    from roadvib.spectrum import classify, peaks
+    from roadvib.plot.spectrum import plot_psd
+    from roadvib.road.spectrum import classify, peaks
 
     fits = classify(spec, fraction=bands)
     pk = {n: peaks(spec, track=n) for n in spec.track_names}
     ax = plot_psd(spec, fits=fits, peaks=pk, bands=bands)
     fig = ax.figure
-    from roadvib.figure_file import save_figure
+    from roadvib.io.figure_file import save_figure
 
     try:
         save_figure(fig, path, dpi=120)

@@ -66,9 +66,9 @@ def simulate_cmd(
     *,
     read: ReadOptions,
 ) -> None:
-    from roadvib.comfort import DEFAULT_SEATS, SeatPoint, seat_outputs, time_comfort
-    from roadvib.response import default_outputs
-    from roadvib.timesim import simulate
+    from roadvib.response.comfort import DEFAULT_SEATS, SeatPoint, seat_outputs, time_comfort
+    from roadvib.response.spectral import default_outputs
+    from roadvib.response.timedomain import simulate
     from roadvib.vehicle import load_vehicle
 
     v = parse_speed(speed, name="--speed")

@@ -20,7 +20,7 @@ from typing import Any
 
 from roadvib.errors import InputFileError, ParameterError
 from roadvib.profile import Profile
-from roadvib.quality import DataWarning
+from roadvib.profile.quality import DataWarning
 
 __all__ = ["FORMATS", "DataWarning", "detect_format", "read_profile", "write_profile"]
 
@@ -68,7 +68,7 @@ def read_profile(path: str | Path, *, format: str | None = None, **options: Any)
         :func:`~roadvib.io.erd.read_erd`, :func:`~roadvib.io.crg.read_crg`. Common to all:
         ``resample_dx`` (m), ``fill_gaps`` (m), ``on_gaps`` (``"error"``/``"keep"``),
         ``check_plausibility`` (``False`` reads a profile whose roughness or spikes show a
-        wrong unit or corrupt data: :mod:`roadvib.plausibility`), ``name``.
+        wrong unit or corrupt data: :mod:`roadvib.road.plausibility`), ``name``.
 
     Returns
     -------

@@ -9,9 +9,9 @@ from typing import Any
 import numpy as np
 
 from roadvib.errors import InputFileError, ParameterError
-from roadvib.plausibility import check_magnitudes, check_roughness
 from roadvib.profile import Profile
-from roadvib.quality import handle_gaps
+from roadvib.road.plausibility import check_magnitudes, check_roughness
+from roadvib.profile.quality import handle_gaps
 
 __all__ = ["LENGTH_FACTORS", "UNSUPPORTED_LENGTH_UNITS", "build_profile", "check_magnitudes", "length_factor"]
 
@@ -68,10 +68,10 @@ def build_profile(
     """Distances ``x`` (m) and elevations ``z`` (m, ``NaN`` = missing) -> Profile.
 
     Checks the distances (finite, strictly increasing: error with the file line), applies
-    the gap policy (:func:`roadvib.quality.handle_gaps`), then the uniform-grid rule of
+    the gap policy (:func:`roadvib.profile.quality.handle_gaps`), then the uniform-grid rule of
     :meth:`Profile.from_samples` (irregular grids need ``resample_dx``). For formats on a
     uniform grid pass ``x=None`` and ``grid=(start, dx)`` (saves the distance array).
-    ``check_plausibility=False`` skips :func:`roadvib.plausibility.check_roughness`
+    ``check_plausibility=False`` skips :func:`roadvib.road.plausibility.check_roughness`
     (roughness and spikes no road has). ``units_in_file``: the format carries its units
     (OpenCRG), so the guards' messages suggest no other unit.
     """

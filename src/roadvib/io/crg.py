@@ -31,7 +31,7 @@ from roadvib.errors import InputFileError, ParameterError
 from roadvib.io._common import build_profile
 from roadvib.io.atomic import write_atomic
 from roadvib.profile import Profile
-from roadvib.quality import DataWarning
+from roadvib.profile.quality import DataWarning
 
 __all__ = ["read_crg", "track_offsets", "write_crg"]
 

@@ -11,7 +11,7 @@ other column is an elevation track unless ``track_columns`` says otherwise. With
 distance column give the spacing ``dx``.
 
 Missing samples are empty cells, ``NaN``/``NA``/``null`` or a sentinel value
-(``missing_values``, default ``-9999``); see :mod:`roadvib.quality` for the gap policy.
+(``missing_values``, default ``-9999``); see :mod:`roadvib.profile.quality` for the gap policy.
 Units without a header or option are metres.
 
 Large files go through :func:`pyarrow.csv.read_csv` (comma, tab, semicolon) or
@@ -28,7 +28,6 @@ from typing import Any
 
 import numpy as np
 
-from roadvib.csv_text import safe_cell
 from roadvib.errors import InputFileError, ParameterError
 from roadvib.io._common import (
     LENGTH_FACTORS,
@@ -39,6 +38,7 @@ from roadvib.io._common import (
     write_columns,
 )
 from roadvib.io.atomic import write_atomic
+from roadvib.io.csv_text import safe_cell
 from roadvib.profile import Profile
 
 __all__ = ["read_delimited", "sniff_delimited", "write_delimited"]
@@ -145,7 +145,7 @@ def sniff_delimited(
     ) or all(c.strip() == "" for c in cells)
     if is_header:
         names = [c.strip().strip('"') for c in cells]
-        # a leading ' written to neutralise a formula-like name (roadvib.csv_text)
+        # a leading ' written to neutralise a formula-like name (roadvib.io.csv_text)
         names = [n[1:] if n.startswith("'") and n[1:2] in ("=", "+", "-", "@") else n
                  for n in names]
         if len(lines) < 2:
@@ -438,7 +438,7 @@ def read_delimited(
         ``"error"`` (default) refuses remaining gaps; ``"keep"`` keeps them as NaN.
     check_plausibility
         ``False`` reads a profile whose roughness or spikes no road has (IRI above 50 m/km,
-        a 0.5 m spike: see :mod:`roadvib.plausibility`); default refuse it.
+        a 0.5 m spike: see :mod:`roadvib.road.plausibility`); default refuse it.
     missing_values
         Sentinel values meaning "no sample" (compared in the file's units).
     name

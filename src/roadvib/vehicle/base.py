@@ -22,9 +22,9 @@ from typing import Any, ClassVar
 import numpy as np
 
 from roadvib.errors import ParameterError
-from roadvib.frf import FRF, FRFKind
 from roadvib.limits import check_allocation
 from roadvib.results import concise_repr, records_frame
+from roadvib.vehicle.frf import FRF, FRFKind
 
 __all__ = ["DERIVATIVE_SUFFIXES", "Mode", "OutputSpec", "SystemMatrices", "VehicleModel"]
 
@@ -375,7 +375,7 @@ class VehicleModel(ABC):
         -----
         ``H(iω, V) = Y(iω) [e^{−iω x_1/V}, …]ᵀ`` with ``Y = D (K − ω²M + iωC)⁻¹ (Ku + iωCu)``
         (Barbosa 2012, eqs. 11–14, corrected in ``docs/method.md`` §2). Inputs on different
-        tracks (full car) are not summed here: use :mod:`roadvib.response` for them.
+        tracks (full car) are not summed here: use :mod:`roadvib.response.spectral` for them.
         """
         f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
         v = np.atleast_1d(np.asarray(speeds_m_s, dtype=float))

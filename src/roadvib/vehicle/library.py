@@ -24,7 +24,7 @@ import pydantic
 import tomli_w
 
 from roadvib.errors import InputFileError, ParameterError, format_validation_error
-from roadvib.toml_file import read_toml
+from roadvib.io.toml_file import read_toml
 from roadvib.vehicle import DEFAULT_VEHICLE
 from roadvib.vehicle.base import VehicleModel
 from roadvib.vehicle.half import HalfCar, HalfCarParams

@@ -1,0 +1,404 @@
+"""Ride comfort after ISO 2631-1:1997: weighted RMS accelerations at seat points, the
+vibration total value and the comfort reaction scale of Annex C.
+
+API (used by ``roadvib response`` for the spectral method and ``roadvib simulate`` for
+the time-domain method; both put :func:`comfort_summary`'s dict under ``"comfort"``):
+
+- :class:`SeatPoint` ``(name, x_m)``: a point on the body ``x_m`` forward of the CG (m).
+  :func:`seat_axes` turns it into linear combinations of model outputs per seat axis:
+  for a model with ``heave`` and ``pitch`` (half car) the vertical axis ``z`` is
+  ``heave_acceleration + x·pitch_acceleration`` (z̈3 + x θ̈) and the rotational axis ``ry``
+  is ``pitch_acceleration``; for a model with ``heave`` only (quarter car) ``z`` is
+  ``heave_acceleration`` (``x_m`` must be 0). Pass ``combination=`` for any other model.
+- :func:`weighted_rms_from_psd` ``(f, G, weighting)``: a_w from a one-sided
+  acceleration PSD, ``a_w² = ∫ |W(f)|² G(f) df`` (trapezoid on the given grid).
+- :func:`weighted_rms_from_time` ``(a, fs, weighting)``: a_w from a time history.
+- :func:`spectral_comfort` ``(model, f, V, S, seats=…)``: everything for the spectral
+  method from the model's FRF and the temporal road PSD ``S(f)`` (m²/Hz, one-sided).
+- :func:`time_comfort` ``(histories, fs, model, seats=…)``: the same from simulated
+  acceleration histories (``{"heave_acceleration": array, "pitch_acceleration": …}``).
+- :func:`comfort_summary` ``(point_axis_aw, method=…)``: the dict from per-point,
+  per-axis weighted RMS values.
+
+The dict layout (values in m/s², rad/s² for rotational axes)::
+
+    {
+      "standard": "ISO 2631-1:1997",
+      "method": "spectral" | "time",
+      "point": "cg",                       # the reference point (first seat)
+      "a_w_m_s2": 0.42,                    # Wk-weighted vertical RMS at that point
+      "class": "a little uncomfortable",   # Annex C label of a_v (see comfort_class)
+      "classes": ["a little uncomfortable"],   # every overlapping band containing a_v
+      "vibration_total_value_m_s2": 0.43,  # sqrt(Σ k² a_wj²) over the axes of that point
+      "points": {
+        "cg": {"x_m": 0.0, "a_w_m_s2": …, "class": …, "classes": […],
+               "vibration_total_value_m_s2": …,
+               "axes": {"z": {"weighting": "Wk", "k": 1.0, "a_w": …},
+                        "ry": {"weighting": "We", "k": 0.4, "a_w": …}}},
+        …
+      }
+    }
+
+``a_w_m_s2`` is the vertical axis alone (Wk, the paper's body-heave comfort);
+``vibration_total_value_m_s2`` (``a_v``) combines every axis of the point with the comfort
+factors of ISO 2631-1 8.2.3 (z Wk ×1, pitch ry We ×0.40 m/rad, roll rx We ×0.63 m/rad, from
+:func:`roadvib.standards.iso_2631_1.axis_weight`), and ``class`` (Annex C, which is stated
+for the overall vibration total value) is the label of ``a_v``. For a quarter car
+``a_v = a_w``. This ``a_v`` is the one comfort value of roadvib: the per-segment and
+per-window values of :mod:`roadvib.decisions.condition` and :mod:`roadvib.decisions.locate` are the same
+quantity computed along the road.
+
+References
+----------
+.. [1] ISO 2631-1:1997, 6.4–6.5, 8.2, Annex C. See :mod:`roadvib.standards.iso_2631_1`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+
+from roadvib.errors import ParameterError
+from roadvib.standards.iso_2631_1 import (
+    AXIS_WEIGHTING,
+    COMFORT_K_FACTORS,
+    WEIGHTINGS,
+    WeightingParams,
+    analog_sections,
+    comfort_class,
+    comfort_classes,
+    vibration_total_value,
+    weighting_magnitude,
+    weighting_response,
+)
+from roadvib.vehicle.base import VehicleModel
+
+__all__ = [
+    "DEFAULT_SEATS",
+    "SeatPoint",
+    "comfort_summary",
+    "seat_axes",
+    "seat_outputs",
+    "spectral_comfort",
+    "time_comfort",
+    "vibration_total_value",
+    "weight_time_history",
+    "weighted_rms_from_psd",
+    "weighted_rms_from_time",
+    "weighting_sos",
+]
+
+STANDARD = "ISO 2631-1:1997"
+
+
+@dataclass(frozen=True)
+class SeatPoint:
+    """A point on the vehicle body where comfort is evaluated.
+
+    Attributes
+    ----------
+    name
+        Label (``"cg"``, ``"driver"`` …).
+    x_m
+        Distance forward of the body centre of gravity, m (negative = behind).
+    combination
+        Optional explicit ``{axis: {output: coefficient}}`` (axis one of ``x y z rx ry rz``);
+        overrides the automatic half/quarter-car rule of :func:`seat_axes`.
+    """
+
+    name: str
+    x_m: float = 0.0
+    combination: Mapping[str, Mapping[str, float]] | None = field(default=None, compare=False)
+
+    @classmethod
+    def parse(cls, text: str) -> SeatPoint:
+        """``"driver=0.3"`` or ``"0.3"`` (m forward of the CG) → SeatPoint."""
+        name, _, value = text.partition("=")
+        if not value:
+            name, value = "", text
+        try:
+            x = float(value.strip().removesuffix("m"))
+        except ValueError:
+            raise ParameterError("--seat", f"expected NAME=DISTANCE_M or DISTANCE_M, got {text!r}") from None
+        if not math.isfinite(x):
+            raise ParameterError("--seat", f"seat distance must be finite, got {text!r}")
+        return cls(name.strip() or f"x={x:g}m", x)
+
+
+DEFAULT_SEATS: tuple[SeatPoint, ...] = (SeatPoint("cg", 0.0),)
+"""The body centre (the paper's body-heave acceleration)."""
+
+
+def seat_axes(model: VehicleModel, seat: SeatPoint) -> dict[str, dict[str, float]]:
+    """Seat axes of ``seat`` as linear combinations of ``model`` outputs.
+
+    Returns
+    -------
+    dict
+        ``{axis: {output_name: coefficient}}``; e.g. half car at ``x``:
+        ``{"z": {"heave_acceleration": 1, "pitch_acceleration": x}, "ry": {"pitch_acceleration": 1}}``.
+    """
+    names = set(model.output_names())
+    if seat.combination is not None:
+        axes = {str(a): {str(o): float(c) for o, c in comb.items()} for a, comb in seat.combination.items()}
+        for axis, comb in axes.items():
+            if axis not in AXIS_WEIGHTING:
+                raise ParameterError("seat", f"unknown seat axis {axis!r}; choose from {', '.join(AXIS_WEIGHTING)}")
+            for o in comb:
+                if o not in names:
+                    raise ParameterError("seat", f"{o!r} is not an output of {model.name}")
+        return axes
+    if "heave_acceleration" not in names:
+        raise ParameterError("seat", f"{model.name} has no heave output; give the seat an explicit combination")
+    if "pitch_acceleration" in names:
+        z = {"heave_acceleration": 1.0}
+        if seat.x_m != 0.0:
+            z["pitch_acceleration"] = float(seat.x_m)
+        axes = {"z": z, "ry": {"pitch_acceleration": 1.0}}
+        if "roll_acceleration" in names:  # a seat on the centre line: roll about x
+            axes["rx"] = {"roll_acceleration": 1.0}
+        return axes
+    if seat.x_m != 0.0:
+        raise ParameterError("seat", f"{model.name} has no pitch: a seat point off the CG ({seat.x_m} m) is undefined")
+    return {"z": {"heave_acceleration": 1.0}}
+
+
+def seat_outputs(model: VehicleModel, seats: Sequence[SeatPoint]) -> list[str]:
+    """The model outputs (accelerations) needed to evaluate ``seats``, in a stable order."""
+    need: list[str] = []
+    for s in seats:
+        for comb in seat_axes(model, s).values():
+            need += [o for o in comb if o not in need]
+    return need
+
+
+def weighted_rms_from_psd(frequency_hz: np.ndarray, psd: np.ndarray, weighting: str = "Wk") -> float:
+    """Frequency-weighted RMS from a one-sided PSD.
+
+    Parameters
+    ----------
+    frequency_hz
+        Frequencies, Hz, increasing (the grid of ``psd``).
+    psd
+        One-sided acceleration PSD, (m/s²)²/Hz (rotational: (rad/s²)²/Hz).
+    weighting
+        ``"Wk"``, ``"Wd"``, ``"We"`` … (:data:`~roadvib.standards.iso_2631_1.WEIGHTINGS`).
+
+    Returns
+    -------
+    float
+        ``a_w = sqrt(∫ |W(f)|² G(f) df)`` (trapezoid rule), m/s² (rad/s²).
+    """
+    f = np.asarray(frequency_hz, dtype=float)
+    g = np.asarray(psd, dtype=float)
+    if f.ndim != 1 or g.shape != f.shape:
+        raise ParameterError("psd", f"PSD of shape {g.shape} does not match {f.size} frequencies")
+    w2 = weighting_magnitude(f, weighting) ** 2
+    return float(np.sqrt(max(float(np.trapezoid(w2 * g, f)), 0.0)))
+
+
+def weighting_sos(weighting: str, fs: float) -> np.ndarray:
+    """Digital weighting filter as second-order sections at sampling rate ``fs`` (Hz).
+
+    Each analog section is mapped by the bilinear transform after prewarping its own
+    corner frequencies (``f' = fs/π · tan(π f / fs)``), so every corner lands where the
+    standard puts it. Needs ``fs >= 2.5 f2`` (250 Hz for the ISO 2631-1 weightings).
+    """
+    import scipy.signal
+
+    if weighting not in WEIGHTINGS:
+        raise ParameterError("weighting", f"unknown weighting {weighting!r}; choose from {', '.join(WEIGHTINGS)}")
+    p = WEIGHTINGS[weighting]
+    if fs < 2.5 * p.f2:
+        raise ParameterError("fs", f"the filter method needs fs >= {2.5 * p.f2:g} Hz, got {fs:g}; use method='fft'")
+
+    def warp(f: float) -> float:
+        return f if not math.isfinite(f) else fs / math.pi * math.tan(math.pi * f / fs)
+
+    q = WeightingParams(p.name, p.description, warp(p.f1), warp(p.f2), warp(p.f3), warp(p.f4), p.Q4,
+                        warp(p.f5), p.Q5, warp(p.f6), p.Q6, p.K, p.Q1, p.Q2)
+    sos = []
+    for b, a in analog_sections(q):
+        bz, az = scipy.signal.bilinear(b, a, fs)  # every section has a 2nd-order denominator
+        sos.append(np.concatenate([bz, az]) / az[0])
+    out = np.array(sos)
+    out[0, :3] *= q.K
+    return out
+
+
+def weight_time_history(
+    signal: np.ndarray, fs: float, weighting: str = "Wk", *, method: Literal["fft", "filter"] = "fft"
+) -> np.ndarray:
+    """Apply an ISO 2631-1 weighting to a time history sampled at ``fs`` (Hz).
+
+    ``method="fft"`` (default) multiplies the spectrum by the complex analog response
+    ``W(i2πf)`` (exact magnitude and phase at every FFT bin, any ``fs``; the record is
+    treated as periodic, so a transient at the start wraps onto the end — skip it before
+    weighting). ``method="filter"`` runs the causal IIR filter of :func:`weighting_sos`.
+    """
+    x = np.asarray(signal, dtype=float)
+    fs = float(fs)
+    if not fs > 0:
+        raise ParameterError("fs", f"sampling rate must be > 0 Hz, got {fs!r}")
+    if method == "fft":
+        n = x.shape[-1]
+        f = np.fft.rfftfreq(n, 1.0 / fs)
+        return np.fft.irfft(np.fft.rfft(x, axis=-1) * weighting_response(f, weighting), n=n, axis=-1)
+    if method == "filter":
+        import scipy.signal
+
+        return scipy.signal.sosfilt(weighting_sos(weighting, fs), x, axis=-1)
+    raise ParameterError("method", f"unknown weighting method {method!r} (fft, filter)")
+
+
+def weighted_rms_from_time(
+    signal: np.ndarray, fs: float, weighting: str = "Wk", *, method: Literal["fft", "filter"] = "fft"
+) -> float:
+    """Frequency-weighted RMS of a time history, m/s² (see :func:`weight_time_history`)."""
+    y = weight_time_history(signal, fs, weighting, method=method)
+    return float(np.sqrt(np.mean(y * y)))
+
+
+def comfort_summary(
+    point_axis_aw: Mapping[str, Mapping[str, float]],
+    *,
+    method: Literal["spectral", "time"],
+    x_m: Mapping[str, float] | None = None,
+    reference_point: str | None = None,
+) -> dict[str, Any]:
+    """The comfort dict (layout in the module docstring) from weighted RMS values.
+
+    Parameters
+    ----------
+    point_axis_aw
+        ``{point: {axis: a_w}}`` with axes ``x y z rx ry rz`` (m/s², rad/s²).
+    method
+        ``"spectral"`` or ``"time"`` (recorded in the dict).
+    x_m
+        Seat position of each point, m forward of the CG (recorded).
+    reference_point
+        The point whose values go to the top level (default: the first).
+    """
+    if not point_axis_aw:
+        raise ParameterError("seats", "at least one seat point is needed")
+    ref = reference_point or next(iter(point_axis_aw))
+    if ref not in point_axis_aw:
+        raise ParameterError("reference_point", f"{ref!r} is not one of {', '.join(point_axis_aw)}")
+    points: dict[str, Any] = {}
+    for name, axes in point_axis_aw.items():
+        axes_d = {a: {"weighting": AXIS_WEIGHTING[a], "k": COMFORT_K_FACTORS[a], "a_w": float(v)}
+                  for a, v in axes.items()}
+        vertical = float(axes["z"]) if "z" in axes else vibration_total_value(axes)
+        total = vibration_total_value(axes)
+        points[name] = {
+            "x_m": None if x_m is None else x_m.get(name),
+            "a_w_m_s2": vertical,
+            "class": comfort_class(total),
+            "classes": comfort_classes(total),
+            "vibration_total_value_m_s2": total,
+            "axes": axes_d,
+        }
+    top = points[ref]
+    return {
+        "standard": STANDARD,
+        "method": method,
+        "point": ref,
+        "a_w_m_s2": top["a_w_m_s2"],
+        "class": top["class"],
+        "classes": top["classes"],
+        "vibration_total_value_m_s2": top["vibration_total_value_m_s2"],
+        "points": points,
+    }
+
+
+def spectral_comfort(
+    model: VehicleModel,
+    frequency_hz: np.ndarray,
+    speed_m_s: float,
+    temporal_psd: np.ndarray,
+    *,
+    seats: Sequence[SeatPoint] = DEFAULT_SEATS,
+) -> dict[str, Any]:
+    """Comfort by the spectral method for one speed.
+
+    Parameters
+    ----------
+    model
+        The vehicle.
+    frequency_hz
+        Frequency grid, Hz (> 0, increasing; cover 0.4–80 Hz for the full weighting).
+    speed_m_s
+        Speed, m/s.
+    temporal_psd
+        One-sided temporal road PSD ``S(f) = Gd(f/V)/V`` on that grid, m²/Hz, ``(f,)``; or
+        for a vehicle on two tracks the complex track cross-spectral matrix
+        ``S_ab(f) = E[Z_a Z_b*]``, ``(2, 2, f)`` (:meth:`roadvib.response.spectral.Response.road_psd`).
+    seats
+        Seat points (default the CG).
+
+    Notes
+    -----
+    The seat acceleration FRF is the complex sum ``H_seat = Σ c_o H_o(f, V)`` of the
+    output FRFs (wheelbase delays included), so cross terms between heave and pitch are
+    kept; its PSD is ``|H_seat|² S``. Inputs on different tracks (a full car) combine through
+    the cross-spectral matrix, ``Σ_ab Re(H_a S_ab H_b*)`` with ``H_a`` the sum over track ``a``'s
+    inputs; given a 1-D PSD they are taken as uncorrelated with that PSD (their |H|² add).
+    """
+    f = np.asarray(frequency_hz, dtype=float)
+    cross = np.asarray(temporal_psd)
+    s = np.asarray(temporal_psd, dtype=float) if cross.ndim == 1 else np.ones_like(f)
+    outs = seat_outputs(model, seats)
+    Y = model.output_receptance(f, outs)  # (f, o, m)
+    offs = np.asarray(model.input_offsets_m(), dtype=float)
+    tracks = np.asarray(model.input_tracks(), dtype=int)
+    ph = np.exp(-2j * np.pi * f[:, None] * offs[None, :] / float(speed_m_s))  # (f, m)
+    res: dict[str, dict[str, float]] = {}
+    for seat in seats:
+        res[seat.name] = {}
+        for axis, comb in seat_axes(model, seat).items():
+            h = np.zeros((f.size, offs.size), dtype=complex)
+            for o, c in comb.items():
+                h += c * Y[:, outs.index(o), :]
+            h *= ph
+            g = np.zeros_like(f)
+            if cross.ndim == 3:
+                hs = [h[:, tracks == t].sum(axis=1) for t in range(cross.shape[0])]
+                for a in range(len(hs)):
+                    for b in range(len(hs)):
+                        g += (hs[a] * cross[a, b] * np.conj(hs[b])).real
+            else:
+                for t in np.unique(tracks):
+                    g += np.abs(h[:, tracks == t].sum(axis=1)) ** 2
+            res[seat.name][axis] = weighted_rms_from_psd(f, g * s, AXIS_WEIGHTING[axis])
+    return comfort_summary(res, method="spectral", x_m={p.name: p.x_m for p in seats})
+
+
+def time_comfort(
+    histories: Mapping[str, np.ndarray],
+    fs: float,
+    model: VehicleModel,
+    *,
+    seats: Sequence[SeatPoint] = DEFAULT_SEATS,
+    method: Literal["fft", "filter"] = "fft",
+) -> dict[str, Any]:
+    """Comfort from simulated acceleration histories sampled at ``fs`` (Hz).
+
+    ``histories`` must hold every output of :func:`seat_outputs` (m/s², rad/s²); cut the
+    initial transient before calling.
+    """
+    res: dict[str, dict[str, float]] = {}
+    for seat in seats:
+        res[seat.name] = {}
+        for axis, comb in seat_axes(model, seat).items():
+            missing = [o for o in comb if o not in histories]
+            if missing:
+                raise ParameterError("outputs", f"comfort needs the output(s) {', '.join(missing)}")
+            a = np.zeros(np.asarray(histories[next(iter(comb))]).shape)
+            for o, c in comb.items():
+                a += c * np.asarray(histories[o], dtype=float)
+            res[seat.name][axis] = weighted_rms_from_time(a, fs, AXIS_WEIGHTING[axis], method=method)
+    return comfort_summary(res, method="time", x_m={p.name: p.x_m for p in seats})

@@ -1,0 +1,570 @@
+"""International Roughness Index (IRI, ASTM E1926) on arrays and profiles.
+
+Array kernels (:func:`iri`, :func:`iri_segments_array`, :func:`rectified_slope`) work on
+bare elevation arrays in m with a sample interval in m; :func:`iri_segments` and
+:func:`continuous_iri` wrap them for a :class:`~roadvib.profile.base.Profile`.
+
+The computation follows ASTM E1926 exactly:
+
+1. Smoothed slope ``s[j] = (y[j+k] - y[j]) / (k dx)`` with ``k = INT(0.25 m / dx + 0.5)``
+   intervals, ties rounded half up with a 1e-6 tolerance (WTP-46 K = INT(0.25/dx + 0.5) + 1
+   points; E1926-08 §7, program X2;
+   :func:`roadvib.standards.astm_e1926.moving_average_samples`): the 250 mm moving average of the profile followed by its slope. There are ``n - k`` slopes.
+2. Initial state ``[s0, 0, s0, 0]`` with ``s0 = (y[i11] - y[0]) / (i11 dx)``, ``i11 =
+   INT(11 m / dx + 0.5)`` (E1926-08 §7 and X2, WTP-46: the slope over the first 11 m, about
+   0.5 s at 80 km/h; the whole profile if shorter).
+3. Exact discrete golden car ``z[j] = ST z[j-1] + PR s[j]`` (matrix exponential for the
+   interval, :func:`roadvib.standards.astm_e1926.state_transition`) and rectified slope
+   ``rs[j] = |z_s[j] - z_u[j]|``.
+4. IRI = mean ``rs`` × 1000, in m/km. **Slope-to-segment rule** (EN 13036-5:2019, the
+   computation of IRI over a reporting interval; E1926 leaves it open): the slope over
+   samples ``j … j+k`` belongs to the segment holding sample ``j``, i.e. slope ``j`` sits at
+   chainage ``start + j dx`` and a segment ``[a, b)`` holds the slopes with
+   ``a <= j dx < b`` — ``L / dx`` slopes for a segment of length ``L``. The simulation
+   runs once over the whole profile, so the filter state is carried across segment
+   boundaries (no re-initialisation per segment, as E1926 computes a long profile).
+
+References
+----------
+.. [1] ASTM E1926-08 (2021), Standard Practice for Computing International Roughness
+       Index of Roads from Longitudinal Profile Measurements.
+.. [2] Sayers, M. W. (1995), On the calculation of International Roughness Index from
+       longitudinal road profile, Transportation Research Record 1501, 1-12.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+
+from roadvib.errors import AnalysisError, ParameterError
+from roadvib.profile import Profile
+from roadvib.road.plausibility import check_iri_sampling
+from roadvib.results import column_records, concise_repr, table_frame
+from roadvib.road._iri_kernels import rs_series, segment_sums
+from roadvib.road._ride_kernels import continuous_rs, rs_series4, sliding_mean
+from roadvib.standards import astm_e1926 as e1926
+from roadvib.units import in_per_mi_from_m_per_km
+
+__all__ = [
+    "IRISegments",
+    "classify_iri",
+    "continuous_iri",
+    "continuous_iri_array",
+    "iri",
+    "iri_filtered_slope",
+    "iri_segments",
+    "iri_segments_array",
+    "rectified_slope",
+]
+
+_WARMUP_DECAY = 1e-18
+_MIN_LANE_FACTOR = 8  # use four lanes only when the profile is >= 8 warm-ups long
+
+
+@lru_cache(maxsize=64)
+def _discrete(dx: float) -> tuple[np.ndarray, np.ndarray, int]:
+    """``ST``, ``PR`` and the warm-up length (samples) after which ``||ST^W|| < 1e-18``."""
+    st, pr = e1926.state_transition(dx)
+    a, _ = e1926.golden_car_state_space()
+    rate = -np.max(np.linalg.eigvals(a).real) / e1926.SPEED_M_S  # decay per metre
+    w = int(np.ceil(np.log(1.0 / _WARMUP_DECAY) / (rate * dx)))
+    while np.linalg.norm(np.linalg.matrix_power(st, w), 2) > _WARMUP_DECAY:
+        w = int(w * 1.1) + 1
+    st.setflags(write=False)
+    pr.setflags(write=False)
+    return st, pr, w
+
+
+def track_elevations(elevation: np.ndarray | Sequence[float], dx: float) -> np.ndarray:
+    """Elevations of one track (m) as a contiguous float array; checks the shape and ``dx`` (m).
+
+    Raises :class:`~roadvib.errors.ParameterError` for an array that is not 1-D or a
+    sample interval that is not finite and > 0. Used by every single-track index
+    (IRI, RN, profilograph, straightedge); :func:`require_finite` checks the values.
+    """
+    y = np.ascontiguousarray(elevation, dtype=float)
+    if y.ndim != 1:
+        raise ParameterError("elevation", f"expected a 1-D array of one track, got shape {y.shape}")
+    if not np.isfinite(dx) or dx <= 0:
+        raise ParameterError("dx", f"sample interval must be > 0 m, got {dx!r}")
+    return y
+
+
+def require_finite(y: np.ndarray) -> None:
+    """Raise :class:`~roadvib.errors.ParameterError` naming the first non-finite elevation."""
+    if not np.all(np.isfinite(y)):
+        i = int(np.flatnonzero(~np.isfinite(y))[0])
+        raise ParameterError("elevation", f"sample {i} is not finite ({y[i]!r}); fill gaps first")
+
+
+def _check(elevation: np.ndarray | Sequence[float], dx: float) -> tuple[np.ndarray, int]:
+    y = track_elevations(elevation, dx)
+    k = e1926.moving_average_samples(dx)
+    if y.size < k + 2:
+        raise AnalysisError(
+            f"IRI needs at least {k + 2} samples at dx = {dx:g} m (250 mm average), got {y.size}"
+        )
+    require_finite(y)
+    return y, k
+
+
+def _initial_state(y: np.ndarray, dx: float) -> np.ndarray:
+    i11 = e1926.initial_slope_samples(dx, y.size)
+    s0 = (y[i11] - y[0]) / (i11 * dx)
+    return np.array([s0, 0.0, s0, 0.0])
+
+
+def _segment_edges(n_slopes: int, dx: float, segment_length: float) -> np.ndarray:
+    """Slope-index edges of segments ``[m L, (m+1) L)`` measured from the first sample.
+
+    Slope ``j`` (samples ``j … j+k``) belongs to the segment of sample ``j`` (EN 13036-5).
+    """
+    if not np.isfinite(segment_length) or segment_length <= 0:
+        raise ParameterError("segment_length", f"must be > 0 m, got {segment_length!r}")
+    per = segment_length / dx
+    # slope j belongs to segment m when m L <= j dx < (m+1) L; round m L / dx to 1e-6
+    # samples first so that L / dx = 400.00000000000006 does not move an edge
+    n_seg = int(np.floor(np.round((n_slopes - 1) / per, 9))) + 1
+    edges = np.ceil(np.round(np.arange(n_seg + 1) * per, 6)).astype(np.int64)
+    edges = np.clip(edges, 0, n_slopes)
+    edges[-1] = n_slopes
+    if np.any(np.diff(edges) <= 0):
+        raise ParameterError(
+            "segment_length",
+            f"{segment_length:g} m leaves segments without slopes at dx = {dx:g} m "
+            f"(needs at least {dx:g} m)",
+        )
+    return edges
+
+
+def _lanes(edges: np.ndarray, warm: int, lanes: int | None) -> np.ndarray:
+    n_seg = edges.size - 1
+    n = int(edges[-1])
+    use4 = lanes == 4 or (lanes is None and n >= _MIN_LANE_FACTOR * warm and n_seg >= 8)
+    if not use4 or n_seg < 4:
+        return np.array([0, n_seg], dtype=np.int64)
+    # balance lock-step work: lane 0 has no warm-up, lanes 1-3 each run `warm` extra
+    target = (n + 3 * warm) / 4.0
+    cuts = [target, 2 * target - warm, 3 * target - 2 * warm]
+    idx = [int(np.clip(np.searchsorted(edges, c), 1, n_seg - 1)) for c in cuts]
+    lane_seg = np.array([0, *idx, n_seg], dtype=np.int64)
+    if np.any(np.diff(lane_seg) <= 0):
+        return np.array([0, n_seg], dtype=np.int64)
+    return lane_seg
+
+
+def rectified_slope(elevation: np.ndarray | Sequence[float], dx: float) -> np.ndarray:
+    """Rectified slope ``rs[j] = |z_s - z_u|`` (m/m) of the golden car at every slope.
+
+    Parameters
+    ----------
+    elevation
+        Profile elevations of one track, m, uniform spacing.
+    dx
+        Sample interval, m.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``n - k`` values (m/m, dimensionless); ``1000 * rs.mean()`` is the IRI in m/km.
+        Slope ``j`` belongs at ``j dx`` from the first sample (EN 13036-5 rule).
+    """
+    y, k = _check(elevation, dx)
+    st, pr, _ = _discrete(float(dx))
+    out = np.empty(y.size - k)
+    return rs_series(y, k, 1.0 / (k * dx), st, pr, _initial_state(y, dx), out)
+
+
+def iri_filtered_slope(elevation: np.ndarray | Sequence[float], dx: float) -> np.ndarray:
+    """The IRI filter output: signed golden-car slope ``z_s - z_u`` (m/m) at every slope.
+
+    The same recursion, initial state and smoothed slopes as :func:`rectified_slope`, whose
+    result is the absolute value of this one; this is the "IRI-filtered profile" that
+    profile cross-correlation (Karamihas 2002; AASHTO R 56) compares.
+
+    Parameters
+    ----------
+    elevation
+        Profile elevations of one track, m, uniform spacing.
+    dx
+        Sample interval, m.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``n - k`` values (m/m); slope ``j`` sits at ``(j + k/2) dx`` from the first sample.
+
+    Notes
+    -----
+    Computed in the modal coordinates of ``ST`` (four first-order complex recursions run by
+    :func:`scipy.signal.lfilter`), so it is linear-time in compiled code.
+    """
+    import scipy.signal
+
+    y, k = _check(elevation, dx)
+    st, pr, _ = _discrete(float(dx))
+    lam, vec = np.linalg.eig(st)
+    inv = np.linalg.inv(vec)
+    b = inv @ pr
+    c = np.array([1.0, 0.0, -1.0, 0.0]) @ vec
+    w0 = inv @ _initial_state(y, dx)
+    s = (y[k:] - y[:-k]) * (1.0 / (k * dx))
+    out = np.zeros(s.size)
+    for i in range(lam.size):
+        wi, _ = scipy.signal.lfilter([b[i]], [1.0, -lam[i]], s.astype(complex), zi=[lam[i] * w0[i]])
+        out += (c[i] * wi).real
+    return out
+
+
+def iri_segments_array(
+    elevation: np.ndarray | Sequence[float],
+    dx: float,
+    *,
+    segment_length: float = 100.0,
+    lanes: int | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """IRI of consecutive fixed-length segments of one track (array kernel).
+
+    Parameters
+    ----------
+    elevation
+        Elevations of one track, m, uniform spacing ``dx``.
+    dx
+        Sample interval, m.
+    segment_length
+        Segment length, m (100 m default; 160.9344 m for 0.1 mi).
+    lanes
+        Kernel choice for testing: ``1`` sequential, ``4`` four lock-step lanes with
+        warm-up, ``None`` automatic (four lanes on long profiles). Results agree to
+        round-off.
+
+    Returns
+    -------
+    iri_m_per_km : numpy.ndarray
+        IRI of each segment, m/km.
+    start_m, end_m : numpy.ndarray
+        Segment bounds, m from the first sample (the last one clipped to the profile end).
+    overall_m_per_km : float
+        IRI of the whole profile, m/km (mean over all slopes, not of segment values).
+
+    Notes
+    -----
+    One pass over the data with the state carried across boundaries; see the module
+    docstring for the slope-to-segment assignment.
+    """
+    y, k = _check(elevation, dx)
+    if lanes not in (None, 1, 4):
+        raise ParameterError("lanes", f"must be 1, 4 or None, got {lanes!r}")
+    st, pr, warm = _discrete(float(dx))
+    n_slopes = y.size - k
+    edges = _segment_edges(n_slopes, dx, segment_length)
+    lane_seg = _lanes(edges, warm, lanes)
+    sums = segment_sums(
+        y, k, 1.0 / (k * dx), st, pr, _initial_state(y, dx), edges, lane_seg, warm
+    )
+    counts = np.diff(edges)
+    length = (y.size - 1) * dx
+    m = np.arange(edges.size - 1)
+    start_m = m * segment_length
+    end_m = np.minimum((m + 1) * segment_length, length)
+    return 1000.0 * sums / counts, start_m, end_m, 1000.0 * float(sums.sum()) / n_slopes
+
+
+def iri(elevation: np.ndarray | Sequence[float], dx: float) -> float:
+    """International Roughness Index of one profile track, m/km.
+
+    Parameters
+    ----------
+    elevation
+        Elevations, m, uniformly spaced.
+    dx
+        Sample interval, m.
+
+    Returns
+    -------
+    float
+        IRI in m/km (= mm/m; multiply by 63.36 for in/mi).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x = np.arange(0, 500, 0.25)
+    >>> round(iri(0.02 * x + 3.0, 0.25), 9)  # a constant grade is perfectly smooth
+    0.0
+    """
+    y, _ = _check(elevation, dx)
+    length = (y.size - 1) * dx
+    return iri_segments_array(y, dx, segment_length=length + dx)[3]
+
+
+@dataclass(frozen=True, eq=False)
+class IRISegments:
+    """IRI of fixed-length segments of every track (result of :func:`iri_segments`).
+
+    Attributes
+    ----------
+    track_names
+        Track names, in the order of the rows of :attr:`iri_m_per_km`.
+    start_m, end_m
+        Segment chainages, m (the last one clipped to the profile end).
+    partial
+        True for a segment shorter than :attr:`segment_length_m` (the last one).
+    iri_m_per_km
+        IRI per track and segment, m/km, shape ``(n_tracks, n_segments)``.
+    overall_m_per_km
+        IRI of each whole track, m/km.
+    hri_m_per_km, hri_overall_m_per_km
+        Half-car roughness index (IRI of the average of the first two tracks) per segment
+        and overall, m/km; ``None`` unless asked for.
+    segment_length_m, dx
+        Segment length and sample interval, m.
+    """
+
+    track_names: tuple[str, ...]
+    start_m: np.ndarray
+    end_m: np.ndarray
+    partial: np.ndarray
+    iri_m_per_km: np.ndarray
+    overall_m_per_km: np.ndarray
+    segment_length_m: float
+    dx: float
+    hri_m_per_km: np.ndarray | None = None
+    hri_overall_m_per_km: float | None = None
+
+    @property
+    def n_segments(self) -> int:
+        """Number of segments."""
+        return int(self.start_m.size)
+
+    @property
+    def mri_m_per_km(self) -> np.ndarray:
+        """Mean roughness index per segment (mean of the tracks' IRI), m/km."""
+        return self.iri_m_per_km.mean(axis=0)
+
+    @property
+    def mri_overall_m_per_km(self) -> float:
+        """Mean roughness index of the whole profile, m/km."""
+        return float(self.overall_m_per_km.mean())
+
+    def track(self, name: str) -> np.ndarray:
+        """Segment IRI (m/km) of one track."""
+        try:
+            return self.iri_m_per_km[self.track_names.index(name)]
+        except ValueError:
+            raise ParameterError(
+                "track", f"no track {name!r}; have {', '.join(self.track_names)}"
+            ) from None
+
+    def in_per_mi(self) -> np.ndarray:
+        """Segment IRI in in/mi, shape ``(n_tracks, n_segments)``."""
+        return np.asarray(in_per_mi_from_m_per_km(self.iri_m_per_km))
+
+    def classify(
+        self, table: Sequence[tuple[float, str, bool]] | Sequence[tuple[float, str]] | None = None
+    ) -> np.ndarray:
+        """Condition label per track and segment (:func:`classify_iri`, FHWA by default)."""
+        return classify_iri(self.iri_m_per_km, table)
+
+    __repr__ = concise_repr
+
+    def _columns(self) -> dict[str, Any]:
+        cols: dict[str, Any] = {"start_m": self.start_m, "end_m": self.end_m, "partial": self.partial}
+        for i, name in enumerate(self.track_names):
+            cols[f"iri_{name}_m_per_km"] = self.iri_m_per_km[i]
+        cols["mri_m_per_km"] = self.mri_m_per_km
+        if self.hri_m_per_km is not None:
+            cols["hri_m_per_km"] = self.hri_m_per_km
+        return cols
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dictionary: overall IRI per track (m/km) and one row per segment."""
+        return {
+            "segment_length_m": self.segment_length_m, "dx_m": self.dx, "tracks": list(self.track_names),
+            "overall_m_per_km": dict(zip(self.track_names, self.overall_m_per_km.tolist(), strict=True)),
+            "mri_overall_m_per_km": self.mri_overall_m_per_km,
+            "hri_overall_m_per_km": self.hri_overall_m_per_km,
+            "segments": column_records(self._columns()),
+        }
+
+    def to_frame(self) -> Any:
+        """:class:`pandas.DataFrame`, one row per segment: chainage (m), ``partial``, IRI of
+        each track, MRI (and HRI when computed), m/km."""
+        return table_frame(self._columns())
+
+
+def iri_segments(
+    profile: Profile,
+    *,
+    segment_length: float = 100.0,
+    tracks: Sequence[str | int] | None = None,
+    half_car: bool = False,
+) -> IRISegments:
+    """IRI of every track of a profile over fixed-length segments.
+
+    Parameters
+    ----------
+    profile
+        The profile (elevations in m).
+    segment_length
+        Segment length, m: 100 m by default, ``0.1 * 1609.344`` for 0.1 mi, or any length.
+        Segments start at the first sample; the last one may be partial (flagged).
+    tracks
+        Tracks to evaluate (names or indices); all by default.
+    half_car
+        Also compute the half-car roughness index (HRI): the IRI of the average of the
+        first two selected tracks (needs two tracks).
+
+    Returns
+    -------
+    IRISegments
+        Per-segment and overall IRI (m/km), MRI, optionally HRI.
+
+    Raises
+    ------
+    AnalysisError
+        Spacing above 0.3048 m or a profile shorter than 11 m
+        (:func:`roadvib.road.plausibility.check_iri_sampling`, the rule of every command).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from roadvib.profile import Profile
+    >>> p = Profile.from_arrays(np.zeros((2, 2001)), 0.25)
+    >>> r = iri_segments(p)
+    >>> r.n_segments, float(r.mri_overall_m_per_km)
+    (5, 0.0)
+    """
+    check_iri_sampling(profile.dx, profile.length, where=str(profile.metadata.get("source_file", "")))
+    sel = profile if tracks is None else profile.select(*tracks)
+    rows, overall = [], []
+    start_m = end_m = np.empty(0)
+    for z in sel.elevation:
+        seg, start_m, end_m, tot = iri_segments_array(z, sel.dx, segment_length=segment_length)
+        rows.append(seg)
+        overall.append(tot)
+    hri = hri_tot = None
+    if half_car:
+        if sel.n_tracks < 2:
+            raise ParameterError("half_car", "HRI needs two tracks (left and right)")
+        hri, _, _, hri_tot = iri_segments_array(
+            0.5 * (sel.elevation[0] + sel.elevation[1]), sel.dx, segment_length=segment_length
+        )
+    partial = (end_m - start_m) < segment_length * (1 - 1e-9)
+    return IRISegments(
+        track_names=sel.track_names,
+        start_m=sel.start + start_m,
+        end_m=sel.start + end_m,
+        partial=partial,
+        iri_m_per_km=np.vstack(rows),
+        overall_m_per_km=np.asarray(overall),
+        segment_length_m=float(segment_length),
+        dx=sel.dx,
+        hri_m_per_km=hri,
+        hri_overall_m_per_km=hri_tot,
+    )
+
+
+def continuous_iri_array(
+    elevation: np.ndarray | Sequence[float], dx: float, *, window: float = 25.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """Continuous (sliding-window) IRI of one track.
+
+    Parameters
+    ----------
+    elevation
+        Elevations, m.
+    dx
+        Sample interval, m.
+    window
+        Window length, m (ProVAL's continuous report uses 25 m by default here too).
+
+    Returns
+    -------
+    position_m : numpy.ndarray
+        Window centres, m from the first sample, where the window fits in the profile.
+    iri_m_per_km : numpy.ndarray
+        Mean rectified slope over the ``round(window / dx)`` slopes centred there, m/km.
+    """
+    y, k = _check(elevation, dx)
+    n_slopes = y.size - k
+    w = round(window / dx) if np.isfinite(window) else 0
+    if w < 1 or w > n_slopes:
+        raise ParameterError("window", f"{window!r} m must span 1 … {n_slopes} slopes")
+    st, pr, warm = _discrete(float(dx))
+    z0 = _initial_state(y, dx)
+    if n_slopes >= _MIN_LANE_FACTOR * warm:  # four lock-step lanes, then the window sums
+        rs = rs_series4(y, k, 1.0 / (k * dx), st, pr, z0, warm, np.empty(n_slopes))
+        mean = sliding_mean(rs, w, 1000.0, np.empty(n_slopes - w + 1))
+    else:
+        mean = continuous_rs(y, k, 1.0 / (k * dx), st, pr, z0, w, np.empty(n_slopes - w + 1))
+    pos = np.arange(mean.size, dtype=float)  # slopes j … j+w-1 cover [j dx, (j+w) dx)
+    pos += 0.5 * w
+    pos *= dx
+    return pos, mean
+
+
+def continuous_iri(
+    profile: Profile, *, window: float = 25.0, track: str | int = 0
+) -> tuple[np.ndarray, np.ndarray]:
+    """Continuous IRI of one track of a profile (see :func:`continuous_iri_array`).
+
+    Returns the window-centre chainages (m) and IRI (m/km). Refuses the spacing and
+    length :func:`roadvib.road.plausibility.check_iri_sampling` refuses.
+    """
+    check_iri_sampling(profile.dx, profile.length, where=str(profile.metadata.get("source_file", "")))
+    pos, val = continuous_iri_array(profile.track(track), profile.dx, window=window)
+    return profile.start + pos, val
+
+
+def classify_iri(
+    values: np.ndarray | float,
+    table: Sequence[tuple[float, str, bool]] | Sequence[tuple[float, str]] | None = None,
+) -> np.ndarray:
+    """Condition label of IRI values (m/km) from a threshold table.
+
+    Parameters
+    ----------
+    values
+        IRI, m/km (any shape).
+    table
+        Rows ``(upper_limit_m_per_km, label[, limit_included])`` in ascending order; the
+        last upper limit should be ``inf``. A value gets the first row whose limit it is
+        below (or equal to, when ``limit_included``, the default for two-element rows).
+        Default :data:`roadvib.standards.astm_e1926.FHWA_CLASSES` (good < 1.5, fair <= 2.7,
+        poor above).
+
+    Returns
+    -------
+    numpy.ndarray
+        Labels (``str`` objects), same shape as ``values``; NaN gives ``""``.
+
+    Examples
+    --------
+    >>> classify_iri([1.2, 1.5, 2.7, 3.0]).tolist()
+    ['good', 'fair', 'fair', 'poor']
+    """
+    rows = [
+        (float(r[0]), str(r[1]), bool(r[2]) if len(r) > 2 else True)
+        for r in (e1926.FHWA_CLASSES if table is None else table)
+    ]
+    if not rows:
+        raise ParameterError("table", "empty threshold table")
+    limits = [r[0] for r in rows]
+    if any(b <= a for a, b in itertools.pairwise(limits)):
+        raise ParameterError("table", f"upper limits must increase: {limits}")
+    v = np.asarray(values, dtype=float)
+    out = np.full(v.shape, "", dtype=object)
+    todo = np.isfinite(v)
+    for lim, label, inclusive in rows:
+        hit = todo & ((v <= lim) if inclusive else (v < lim))
+        out[hit] = label
+        todo &= ~hit
+    if np.any(todo):
+        out[todo] = rows[-1][1]
+    return out
