@@ -64,9 +64,9 @@ def coherence_cmd(
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        from roadvib.plot.coherence import coherence as plot_coh
+        from roadvib.plot.coherence import plot_coherence
 
-        ax = plot_coh(spec, model=model, label=profile.name or "measured")
+        ax = plot_coherence(spec, model=model, label=profile.name or "measured")
         from roadvib.io.figure_file import save_figure
 
         save_figure(ax.figure, plot, dpi=120)

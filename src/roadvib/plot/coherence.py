@@ -6,13 +6,14 @@ from typing import Any
 
 import numpy as np
 
+from roadvib.plot._common import axes_or_new
 from roadvib.road.coherence import TwoTrackSpectrum
 
-__all__ = ["coherence"]
+__all__ = ["plot_coherence"]
 
 
-def coherence(spectrum: TwoTrackSpectrum, *, ax: Any = None, model: TwoTrackSpectrum | None = None,
-              label: str | None = None) -> Any:
+def plot_coherence(spectrum: TwoTrackSpectrum, *, ax: Any = None, model: TwoTrackSpectrum | None = None,
+                   label: str | None = None) -> Any:
     """Magnitude-squared coherence versus wavelength (log axis, long waves left).
 
     Parameters
@@ -30,10 +31,7 @@ def coherence(spectrum: TwoTrackSpectrum, *, ax: Any = None, model: TwoTrackSpec
     -------
     matplotlib.axes.Axes
     """
-    import matplotlib.pyplot as plt
-
-    if ax is None:
-        _, ax = plt.subplots(figsize=(7, 4))
+    ax = axes_or_new(ax, figsize=(7, 4))
     ax.semilogx(spectrum.wavelength_m, spectrum.coherence, label=label or spectrum.source or "coherence")
     if model is not None:
         ax.semilogx(model.wavelength_m, model.coherence, "--", label=model.source or "model")

@@ -9,6 +9,8 @@ from typing import Any
 
 import numpy as np
 
+from roadvib.plot._common import axes_or_new
+
 __all__ = ["plot_comparison"]
 
 
@@ -30,13 +32,8 @@ def plot_comparison(result: Any, *, ax: Any = None, max_points: int = 20000) -> 
     -------
     matplotlib.figure.Figure
     """
-    if ax is None:
-        from matplotlib.figure import Figure
-
-        fig = Figure(figsize=(9, 3.4), layout="constrained")
-        ax = fig.add_subplot()
-    else:
-        fig = ax.figure
+    ax = axes_or_new(ax, figsize=(9, 3.4), layout="constrained", pyplot=False)
+    fig = ax.figure
     n = len(result.names)
     has_ref = result.reference_name is not None
     for i in range(n):

@@ -17,20 +17,9 @@ import numpy as np
 from roadvib.decisions.plan import PlanResult
 from roadvib.decisions.tuning import DesignMap, ParetoPoint
 from roadvib.decisions.tuning_problem import TuningProblem
+from roadvib.plot._common import axes_or_new
 
 __all__ = ["plot_design_map", "plot_pareto", "plot_repair"]
-
-
-def _axes(ax: Any, n: int = 1, *, figsize: tuple[float, float] = (6.0, 4.5)) -> Any:
-    if ax is not None:
-        return ax
-    import matplotlib.pyplot as plt
-
-    if n == 1:
-        _, a = plt.subplots(figsize=figsize, constrained_layout=True)
-        return a
-    _, a = plt.subplots(n, 1, figsize=(figsize[0] * 1.3, 2.8 * n), constrained_layout=True)
-    return list(a)
 
 
 def _short(name: str) -> str:
@@ -62,7 +51,7 @@ def plot_design_map(
         from roadvib.errors import ParameterError
 
         raise ParameterError("names", "a contour map needs a map over exactly two variables")
-    ax = _axes(ax)
+    ax = axes_or_new(ax, figsize=(6.0, 4.5), layout="constrained")
     xa, ya = dmap.axes
     X, Y = np.meshgrid(xa, ya)
     cs = ax.contourf(X, Y, dmap.grid("objective"), levels=levels, cmap="viridis")
@@ -103,7 +92,7 @@ def plot_pareto(
 
     ``start`` and ``optimum`` are ``(tyre load ratio, a_w)`` pairs to mark.
     """
-    ax = _axes(ax)
+    ax = axes_or_new(ax, figsize=(6.0, 4.5), layout="constrained")
     t = [p.tyre_load_rms for p in front]
     a = [p.comfort_m_s2 for p in front]
     ax.plot(t, a, "o-", label="Pareto front")
@@ -127,7 +116,7 @@ def plot_repair(result: PlanResult, *, ax: Any = None, threshold: float | None =
     """
     from roadvib.road.spectrum import psd
 
-    axs = _axes(ax, 3)
+    axs = axes_or_new(ax, rows=3, figsize=(7.8, 8.4), layout="constrained")
     pb, pa = result.profile_before, result.profile_after
     a0, a1, a2 = axs
     from roadvib.plot.decimate import minmax_decimate

@@ -10,19 +10,12 @@ from typing import Any
 
 import numpy as np
 
+from roadvib.plot._common import axes_or_new
 from roadvib.profile import Profile
 from roadvib.profilometer.measurement import ChordDevice
 from roadvib.profilometer.reconstruct import Reconstruction
 
 __all__ = ["plot_reconstruction", "plot_transfer"]
-
-
-def _axes(ax: Any) -> Any:
-    if ax is None:
-        import matplotlib.pyplot as plt
-
-        _, ax = plt.subplots()
-    return ax
 
 
 def plot_transfer(
@@ -41,7 +34,7 @@ def plot_transfer(
     -------
     matplotlib.axes.Axes
     """
-    ax = _axes(ax)
+    ax = axes_or_new(ax)
     wl = np.geomspace(min_wavelength, max_wavelength, points)
     h = np.abs(device.at_wavelength(wl))
     with np.errstate(divide="ignore"):
@@ -65,7 +58,7 @@ def plot_reconstruction(
     -------
     matplotlib.axes.Axes
     """
-    ax = _axes(ax)
+    ax = axes_or_new(ax)
     p = rec.profile
     if true is not None:
         ax.plot(true.distance, 1e3 * true.track(track), lw=0.8, color="0.5", label="true")

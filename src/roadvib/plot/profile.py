@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from roadvib.plot._common import axes_or_new
 from roadvib.profile import Profile
 
 __all__ = ["band_passed", "plot_profile", "plot_profile_band"]
@@ -24,10 +25,7 @@ def plot_profile(profile: Profile, iri: Any = None, *, ax: Any = None) -> Any:
 
     Returns the elevation axes (or the pair ``(ax, ax_iri)`` when ``iri`` is given).
     """
-    import matplotlib.pyplot as plt
-
-    if ax is None:
-        _, ax = plt.subplots(figsize=(9, 3.2))
+    ax = axes_or_new(ax, figsize=(9, 3.2))
     from roadvib.plot.decimate import minmax_decimate
 
     x = profile.distance
@@ -88,10 +86,7 @@ def plot_profile_band(profile: Profile, band_m: tuple[float, float] = (10.0, 100
                       ax: Any = None) -> Any:
     """Elevation (mm) of the waves between ``band_m`` (m) along chainage: the view of the
     paper's Figure 15, where an undulation hidden under longer waves shows."""
-    import matplotlib.pyplot as plt
-
-    if ax is None:
-        _, ax = plt.subplots(figsize=(9, 2.6), layout="constrained")
+    ax = axes_or_new(ax, figsize=(9, 2.6), layout="constrained")
     zb = band_passed(profile, band_m)
     for i, name in enumerate(profile.track_names):
         ax.plot(profile.distance, zb[i] * 1e3, lw=0.8, label=name)

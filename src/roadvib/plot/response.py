@@ -10,16 +10,10 @@ from typing import Any
 
 import numpy as np
 
+from roadvib.plot._common import axes_or_new
+
 __all__ = ["COMFORT_BAND_HZ", "ROUNDOFF", "plot_locate", "plot_response_psd", "plot_rms_vs_speed",
            "quantity_label"]
-
-
-def _axes(ax: Any) -> Any:
-    if ax is None:
-        import matplotlib.pyplot as plt
-
-        _, ax = plt.subplots(figsize=(7, 4), layout="constrained")
-    return ax
 
 
 COMFORT_BAND_HZ: tuple[float, float] = (0.5, 20.0)
@@ -77,7 +71,7 @@ def plot_response_psd(resp: Any, outputs: Sequence[str] = ("heave_acceleration",
     """
     from roadvib.errors import ParameterError
 
-    ax = _axes(ax)
+    ax = axes_or_new(ax, figsize=(7, 4), layout="constrained")
     units = {resp.unit(o) for o in outputs}
     if len(units) > 1:
         raise ParameterError("outputs", f"one unit per axis: {', '.join(outputs)} have {', '.join(sorted(units))}")
@@ -110,7 +104,7 @@ def plot_rms_vs_speed(resp: Any, outputs: Sequence[str] = ("heave_acceleration",
     One unit per axis: outputs in a second unit go on a second y axis (``ax.twinx()``),
     coloured and labelled as such. Returns the axes (the first one).
     """
-    ax = _axes(ax)
+    ax = axes_or_new(ax, figsize=(7, 4), layout="constrained")
     kmh = np.asarray(resp.speeds_m_s) * 3.6
     units: list[str] = []
     for o in outputs:
@@ -138,7 +132,7 @@ def plot_rms_vs_speed(resp: Any, outputs: Sequence[str] = ("heave_acceleration",
 
 def plot_locate(result: Any, *, ax: Any = None) -> Any:
     """Window score along the road with the flagged sections shaded (a locate strip)."""
-    ax = _axes(ax)
+    ax = axes_or_new(ax, figsize=(7, 4), layout="constrained")
     x = np.asarray(result.window_start_m) + result.window_m / 2
     ax.plot(x, result.window_score, marker=".", label="window score")
     ax.axhline(1.0, ls="--", color="grey", lw=0.8)

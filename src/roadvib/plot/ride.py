@@ -8,19 +8,13 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
+from roadvib.plot._common import axes_or_new
+
 if TYPE_CHECKING:
     from roadvib.road.localized import LocalizedRoughness
     from roadvib.road.straightedge import StraightedgeResult
 
 __all__ = ["plot_localized", "plot_straightedge"]
-
-
-def _axes(ax: Any, size: tuple[float, float] = (8.0, 3.5)) -> Any:
-    if ax is not None:
-        return ax
-    from matplotlib.figure import Figure
-
-    return Figure(figsize=size, layout="constrained").add_subplot()
 
 
 def plot_localized(result: LocalizedRoughness, *, ax: Any = None) -> Any:
@@ -37,7 +31,7 @@ def plot_localized(result: LocalizedRoughness, *, ax: Any = None) -> Any:
     -------
     matplotlib.figure.Figure
     """
-    ax = _axes(ax)
+    ax = axes_or_new(ax, figsize=(8.0, 3.5), layout="constrained", pyplot=False)
     ax.plot(result.position_m, result.iri_m_per_km, lw=0.9,
             label=f"continuous IRI, {result.base_m:g} m base ({result.track})")
     ax.axhline(result.threshold_m_per_km, color="C3", lw=1.0, ls="--",
@@ -59,7 +53,7 @@ def plot_straightedge(result: StraightedgeResult, *, ax: Any = None) -> Any:
     -------
     matplotlib.figure.Figure
     """
-    ax = _axes(ax)
+    ax = axes_or_new(ax, figsize=(8.0, 3.5), layout="constrained", pyplot=False)
     ax.plot(result.position_m, 1000 * result.deviation_m, lw=0.9,
             label=f"{result.length_m:g} m straightedge ({result.track})")
     for s in (1, -1):

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from roadvib.plot._common import axes_or_new
 from roadvib.road.spectrum import ISO8608Fit, Peak, SpatialSpectrum
 from roadvib.standards import iso_8608
 
@@ -45,10 +46,7 @@ def plot_psd(
     -------
     matplotlib.axes.Axes
     """
-    import matplotlib.pyplot as plt
-
-    if ax is None:
-        _, ax = plt.subplots(figsize=(7, 4.5))
+    ax = axes_or_new(ax, figsize=(7, 4.5))
     v = spectrum.valid & (spectrum.n > 0)
     n = spectrum.n[v]
     for i, name in enumerate(spectrum.track_names):

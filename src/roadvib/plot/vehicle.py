@@ -10,19 +10,11 @@ from typing import Any
 
 import numpy as np
 
+from roadvib.plot._common import axes_or_new
 from roadvib.vehicle.base import Mode, VehicleModel
 from roadvib.vehicle.frf import FRF
 
 __all__ = ["plot_critical_speeds", "plot_frf", "plot_mode_shapes"]
-
-
-def _axes(ax: Any, **kw: Any) -> Any:
-    if ax is not None:
-        return ax
-    import matplotlib.pyplot as plt
-
-    _, ax = plt.subplots(**kw)
-    return ax
 
 
 def plot_frf(frf: FRF, *, outputs: Sequence[str] | None = None, speed_index: int | None = None,
@@ -40,7 +32,7 @@ def plot_frf(frf: FRF, *, outputs: Sequence[str] | None = None, speed_index: int
     wheelbase_m
         If given, mark the wheelbase-filter maxima ``k V / L`` (bounce) at the first speed.
     """
-    ax = _axes(ax, figsize=(7, 4))
+    ax = axes_or_new(ax, figsize=(7, 4))
     names = list(outputs or frf.outputs)
     ks = range(len(frf.speeds_m_s)) if speed_index is None else [speed_index]
     for k in ks:
@@ -142,7 +134,7 @@ def plot_critical_speeds(vehicle: VehicleModel, design_speed_m_s: float | None =
     """
     from roadvib.response.critical import critical_speeds, wheelbase_m
 
-    ax = _axes(ax, figsize=(8, 4.2), layout="constrained")
+    ax = axes_or_new(ax, figsize=(8, 4.2), layout="constrained")
     L = wheelbase_m(vehicle)
     v = np.linspace(*speed_range_m_s, 200)
     if L:

@@ -1,0 +1,43 @@
+"""What every plot module shares: the axes to draw into."""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+__all__ = ["axes_or_new"]
+
+
+def axes_or_new(ax: Any, *, figsize: tuple[float, float] | None = None, layout: Literal["constrained", "tight"] | None = None,
+                rows: int = 1, pyplot: bool = True) -> Any:
+    """``ax`` itself, or new axes on a new figure when ``ax`` is ``None``.
+
+    Parameters
+    ----------
+    ax
+        Axes (or sequence of axes) given by the caller, returned unchanged; ``None`` for new ones.
+    figsize
+        Size of the new figure, inches (default: matplotlib's).
+    layout
+        Layout engine of the new figure (``"constrained"``; default: matplotlib's).
+    rows
+        Axes stacked in one column: one gives an ``Axes``, more a list of them.
+    pyplot
+        Create the figure through ``matplotlib.pyplot`` (shown by ``plt.show()``); ``False``
+        makes a bare :class:`matplotlib.figure.Figure` that pyplot does not keep alive.
+
+    Returns
+    -------
+    matplotlib.axes.Axes or list of matplotlib.axes.Axes
+    """
+    if ax is not None:
+        return ax
+    if pyplot:
+        import matplotlib.pyplot as plt
+
+        fig = plt.figure(figsize=figsize, layout=layout)
+    else:
+        from matplotlib.figure import Figure
+
+        fig = Figure(figsize=figsize, layout=layout)
+    a = fig.subplots(rows, 1)
+    return a if rows == 1 else list(a)
