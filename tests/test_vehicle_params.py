@@ -128,3 +128,18 @@ def test_cli_user_errors_exit_2_without_traceback(capsys, tmp_path):
     assert "bad.toml" in err and "Field required" in err
     assert main(["frf", "--speed", "10 furlongs"]) == 2
     assert "unknown speed unit" in capsys.readouterr().err
+
+
+def test_full_car_shares_the_wheelbase_check_and_keeps_its_field_order():
+    from roadvib.vehicle import FullCarParams
+
+    p = load_vehicle("fullcar_sedan").params
+    data = p.model_dump()
+    assert p.L == p.cg_to_front_axle_m + p.cg_to_rear_axle_m
+    with pytest.raises(ValueError, match=f"wheelbase_m = 9.0 m but .* = {p.L} m"):
+        FullCarParams(**{**data, "wheelbase_m": 9.0})
+    # the TOML layout lists each model's own fields in its own order (not base fields first)
+    keys = list(data)
+    assert keys[:6] == ["body_mass_kg", "pitch_inertia_kg_m2", "roll_inertia_kg_m2", "cg_to_front_axle_m",
+                        "cg_to_rear_axle_m", "wheelbase_m"]
+    assert keys[-2:] == ["front_anti_roll_bar_n_m_per_rad", "rear_anti_roll_bar_n_m_per_rad"]

@@ -23,10 +23,11 @@ from __future__ import annotations
 from typing import ClassVar
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, Field
 
 from roadvib.vehicle.base import G_ACCEL, OutputSpec, SystemMatrices, VehicleModel
 from roadvib.vehicle.half import HalfCar, HalfCarParams
+from roadvib.vehicle.params import TwoAxleParams
 
 __all__ = ["CORNERS", "FullCar", "FullCarParams", "add_link"]
 
@@ -40,12 +41,10 @@ def add_link(K: np.ndarray, a: np.ndarray, k: float) -> None:
     K += k * np.outer(a, a)
 
 
-class FullCarParams(BaseModel):
+class FullCarParams(TwoAxleParams):
     """Full-car parameters (SI). Suspension, tyre and unsprung values are **per wheel**;
     anti-roll bars are the roll stiffness they add about the body, N·m/rad, for fixed wheels.
     """
-
-    model_config = ConfigDict(frozen=True, extra="forbid", strict=True, allow_inf_nan=False)
 
     body_mass_kg: float = Field(gt=0, description="sprung (body) mass, kg")
     pitch_inertia_kg_m2: float = Field(gt=0, description="body pitch inertia about the CG, kg·m²")
@@ -67,20 +66,6 @@ class FullCarParams(BaseModel):
     rear_tyre_damping_n_s_per_m: float = Field(0.0, ge=0, description="per rear tyre, N·s/m")
     front_anti_roll_bar_n_m_per_rad: float = Field(0.0, ge=0, description="front bar roll stiffness, N·m/rad")
     rear_anti_roll_bar_n_m_per_rad: float = Field(0.0, ge=0, description="rear bar roll stiffness, N·m/rad")
-
-    @model_validator(mode="after")
-    def _wheelbase(self) -> FullCarParams:
-        L = self.cg_to_front_axle_m + self.cg_to_rear_axle_m
-        if self.wheelbase_m is not None and abs(self.wheelbase_m - L) > 1e-9 * L:
-            raise ValueError(
-                f"wheelbase_m = {self.wheelbase_m} m but cg_to_front_axle_m + cg_to_rear_axle_m = {L} m"
-            )
-        return self
-
-    @property
-    def L(self) -> float:
-        """Wheelbase b + c, m."""
-        return self.cg_to_front_axle_m + self.cg_to_rear_axle_m
 
 
 class FullCar(VehicleModel):

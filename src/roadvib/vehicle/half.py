@@ -5,22 +5,21 @@ from __future__ import annotations
 from typing import ClassVar
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, Field
 
 from roadvib.vehicle.base import G_ACCEL, OutputSpec, SystemMatrices, VehicleModel
+from roadvib.vehicle.params import TwoAxleParams
 
 __all__ = ["HalfCar", "HalfCarParams"]
 
 
-class HalfCarParams(BaseModel):
+class HalfCarParams(TwoAxleParams):
     """Half-car parameters (SI), per axle (suspension) and per wheel (tyre) as the paper's
     Table 1 reads for a half car.
 
     ``b`` is the distance from the body centre of gravity to the front axle, ``c`` to the
     rear axle; ``wheelbase_m`` (optional) must equal ``b + c``.
     """
-
-    model_config = ConfigDict(frozen=True, extra="forbid", strict=True, allow_inf_nan=False)
 
     body_mass_kg: float = Field(gt=0, description="sprung (body) mass m3, kg")
     pitch_inertia_kg_m2: float = Field(gt=0, description="body pitch inertia J about the CG, kg·m²")
@@ -37,20 +36,6 @@ class HalfCarParams(BaseModel):
     rear_tyre_stiffness_n_per_m: float = Field(ge=0, description="k2, N/m")
     front_tyre_damping_n_s_per_m: float = Field(0.0, ge=0, description="c1, N·s/m")
     rear_tyre_damping_n_s_per_m: float = Field(0.0, ge=0, description="c2, N·s/m")
-
-    @model_validator(mode="after")
-    def _wheelbase(self) -> HalfCarParams:
-        L = self.cg_to_front_axle_m + self.cg_to_rear_axle_m
-        if self.wheelbase_m is not None and abs(self.wheelbase_m - L) > 1e-9 * L:
-            raise ValueError(
-                f"wheelbase_m = {self.wheelbase_m} m but cg_to_front_axle_m + cg_to_rear_axle_m = {L} m"
-            )
-        return self
-
-    @property
-    def L(self) -> float:
-        """Wheelbase b + c, m."""
-        return self.cg_to_front_axle_m + self.cg_to_rear_axle_m
 
 
 class HalfCar(VehicleModel):

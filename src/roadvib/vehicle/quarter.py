@@ -5,18 +5,17 @@ from __future__ import annotations
 from typing import ClassVar
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, Field
 
 from roadvib.vehicle.base import G_ACCEL, OutputSpec, SystemMatrices, VehicleModel
+from roadvib.vehicle.params import VehicleParams
 
 __all__ = ["QuarterCar", "QuarterCarParams"]
 
 
-class QuarterCarParams(BaseModel):
+class QuarterCarParams(VehicleParams):
     """Quarter-car parameters (SI). Coordinates ``[zs, zu]``: sprung (body) and unsprung
     (wheel) displacement, m, up positive."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", strict=True, allow_inf_nan=False)
 
     sprung_mass_kg: float = Field(gt=0, description="body mass carried by this wheel, kg")
     unsprung_mass_kg: float = Field(gt=0, description="wheel, hub and axle share, kg")

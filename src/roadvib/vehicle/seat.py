@@ -38,10 +38,11 @@ from __future__ import annotations
 from typing import Any, ClassVar, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, Field
 
 from roadvib.errors import ParameterError
 from roadvib.vehicle.base import G_ACCEL, OutputSpec, SystemMatrices, VehicleModel
+from roadvib.vehicle.params import VehicleParams
 
 __all__ = ["SeatParams", "SeatedVehicle", "body_point_weights"]
 
@@ -69,11 +70,9 @@ def body_point_weights(host: VehicleModel, x_m: float, y_m: float = 0.0) -> np.n
     return w
 
 
-class SeatParams(BaseModel):
+class SeatParams(VehicleParams):
     """Seat and occupant on a host vehicle (SI). ``host`` is a built-in vehicle name or a
     vehicle TOML path (relative paths from the working directory)."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", strict=True, allow_inf_nan=False)
 
     host: str = Field(description="host vehicle: built-in name or TOML path")
     seat_x_from_cg_m: float = Field(description="seat position forward of the host CG, m")

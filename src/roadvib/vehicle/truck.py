@@ -24,9 +24,10 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, Field
 
 from roadvib.vehicle.base import G_ACCEL, OutputSpec, SystemMatrices, VehicleModel
+from roadvib.vehicle.params import VehicleParams
 
 __all__ = [
     "ThreeAxleTruck",
@@ -180,10 +181,8 @@ class _PlanarTruck(VehicleModel):
         return 1.0
 
 
-class TwoAxleTruckParams(BaseModel):
+class TwoAxleTruckParams(VehicleParams):
     """Two-axle truck or bus, planar, **per axle** values (both wheels of an axle lumped)."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", strict=True, allow_inf_nan=False)
 
     body_mass_kg: float = Field(gt=0, description="sprung mass (chassis, cab, body, payload), kg")
     pitch_inertia_kg_m2: float = Field(gt=0, description="sprung pitch inertia about the CG, kg·m²")
@@ -238,11 +237,9 @@ class TwoAxleTruck(_PlanarTruck):
                                  p.pitch_inertia_kg_m2]
 
 
-class ThreeAxleTruckParams(BaseModel):
+class ThreeAxleTruckParams(VehicleParams):
     """Three-axle truck with independently sprung axles (front + second + third), planar,
     per-axle values. The second and third axle may differ (e.g. a lighter tag axle)."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", strict=True, allow_inf_nan=False)
 
     body_mass_kg: float = Field(gt=0, description="sprung mass, kg")
     pitch_inertia_kg_m2: float = Field(gt=0, description="sprung pitch inertia about the CG, kg·m²")
@@ -307,10 +304,8 @@ class ThreeAxleTruck(_PlanarTruck):
         super()._check_stable()
 
 
-class WalkingBeamTruckParams(BaseModel):
+class WalkingBeamTruckParams(VehicleParams):
     """Three-axle truck whose rear tandem sits on a walking beam (bogie), planar."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", strict=True, allow_inf_nan=False)
 
     body_mass_kg: float = Field(gt=0, description="sprung mass, kg")
     pitch_inertia_kg_m2: float = Field(gt=0, description="sprung pitch inertia about the CG, kg·m²")
