@@ -325,8 +325,8 @@ def analyze(
     Examples
     --------
     >>> import roadvib
-    >>> res = roadvib.analyze(roadvib.example_profile_path())        # doctest: +SKIP
-    >>> res.report("out")                                              # doctest: +SKIP
+    >>> res = roadvib.analyze(roadvib.example_profile_path())
+    >>> res.report("out")  # doctest: +SKIP
     """
     step = progress or (lambda _msg: None)
     if not np.isfinite(speed_m_s) or speed_m_s <= 0:

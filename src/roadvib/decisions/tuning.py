@@ -418,7 +418,7 @@ def tune(
     --------
     >>> p = TuningProblem("quarter_barbosa2012", "C", [20.0], travel_limit_m=0.1)
     >>> r = tune(p, map_points=3)
-    >>> r.optimum.objective[0] <= r.start.objective[0]
+    >>> bool(r.optimum.objective[0] <= r.start.objective[0])
     True
     """
     if isinstance(map_points, bool) or int(map_points) != map_points or map_points == 1 or map_points < 0:

@@ -45,7 +45,7 @@ def plot_design_map(
     >>> from roadvib.decisions.tuning import design_map
     >>> from roadvib.decisions.tuning_problem import TuningProblem
     >>> p = TuningProblem("quarter_barbosa2012", "C", [20.0], travel_limit_m=0.1)
-    >>> ax = plot_design_map(design_map(p, points=5), p)  # doctest: +SKIP
+    >>> ax = plot_design_map(design_map(p, points=5), p)
     """
     if len(dmap.names) != 2:
         from roadvib.errors import ParameterError

@@ -522,9 +522,9 @@ def reconstruct(
     >>> dev = ChordDevice.symmetric(1.0)
     >>> rec = reconstruct(measure(road, dev), dev, max_wavelength=100)
     >>> lo, hi = rec.valid_range
-    >>> mid = rec.profile.crop(lo, hi)
-    >>> err = mid.track(0) - road.crop(lo, hi).track(0)
-    >>> bool(np.sqrt(np.mean(err**2)) < 1e-4)
+    >>> mid = rec.profile.crop(lo + 500, hi - 500)  # the ends' reflection fades over a few 100 m
+    >>> err = mid.track(0) - road.crop(lo + 500, hi - 500).track(0)
+    >>> bool(np.sqrt(np.mean(err**2)) < 1e-5)
     True
     """
     z = readings.elevation
