@@ -12,52 +12,16 @@ from pathlib import Path
 
 import numpy as np
 import pyarrow as pa
-import pyarrow.dataset as ds
 import pyarrow.parquet as pq
 import pytest
 
+from _helpers import DX, iso_road, make_survey, read_dataset
 from roadvib.batch import FileTask, collect_inputs, compute_file, load_config, run_batch
 from roadvib.batch.compute import segment_grid
 from roadvib.cli import main
 from roadvib.errors import InputFileError
 from roadvib.io import read_profile, write_profile
 from roadvib.profile import Profile
-
-DX = 0.025
-
-
-def iso_road(rng: np.random.Generator, length: float, *, gd_n0: float = 64e-6,
-             tracks: int = 2) -> np.ndarray:
-    """Seeded ISO 8608 road (w = 2): random phases, amplitudes sqrt(2 Gd(n) Δn), m."""
-    n = round(length / DX) + 1
-    nf = np.fft.rfftfreq(n, DX)
-    dn = nf[1]
-    amp = np.zeros_like(nf)
-    amp[1:] = np.sqrt(2 * gd_n0 * (nf[1:] / 0.1) ** -2 * dn)
-    z = np.empty((tracks, n))
-    for k in range(tracks):
-        ph = rng.uniform(0, 2 * np.pi, nf.size)
-        z[k] = np.fft.irfft(amp * np.exp(1j * ph) * n / 2, n)
-    return z
-
-
-def make_survey(root: Path, *, n_files: int = 4, length: float = 300.0, seed: int = 7) -> Path:
-    """Profiles in two route folders (CSV, elevations in mm)."""
-    rng = np.random.default_rng(seed)
-    for i in range(n_files):
-        route = root / ("N1" if i % 2 == 0 else "A 2")
-        route.mkdir(parents=True, exist_ok=True)
-        z = iso_road(rng, length, gd_n0=(16e-6, 256e-6)[i % 2])
-        write_profile(Profile.from_arrays(z, DX, name=f"p{i}"), route / f"p{i}.csv")
-    return root
-
-
-def read_dataset(path: Path) -> pa.Table:
-    t = ds.dataset(path, format="parquet", partitioning="hive").to_table()
-    keys = [k for k in ("route", "file", "segment", "track", "vehicle", "speed_km_per_h")
-            if k in t.column_names]
-    t = t.cast(pa.schema([f.with_type(pa.string()) if f.name == "route" else f for f in t.schema]))
-    return t.sort_by([(k, "ascending") for k in keys])
 
 
 @pytest.fixture(scope="module")

@@ -3,9 +3,6 @@ process pool gives identical Parquet contents."""
 
 from __future__ import annotations
 
-import socket
-import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -16,7 +13,7 @@ from roadvib.cli import main
 
 distributed = pytest.importorskip("distributed")
 
-from test_batch import make_survey, read_dataset  # noqa: E402
+from _helpers import make_survey, read_dataset  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -73,21 +70,6 @@ def test_unreachable_scheduler_is_a_clear_error(tmp_path: Path, capsys: pytest.C
     assert rc == 2 and err == ("roadvib: error: --scheduler: 'not a url' is not a scheduler address "
                                "(give tcp://HOST:PORT, e.g. tcp://scheduler-host:8786)\n")
     assert not out.exists()
-
-
-def start_scheduler_and_worker() -> tuple[str, subprocess.Popen[bytes], subprocess.Popen[bytes]]:
-    """A dask scheduler and one single-thread worker in their own processes (loopback)."""
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
-    address = f"tcp://127.0.0.1:{port}"
-    quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
-    sched = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host",
-                              "127.0.0.1", "--port", str(port), "--no-dashboard",
-                              "--dashboard-address", "127.0.0.1:0"], **quiet)
-    worker = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address,
-                               "--nthreads", "1", "--no-nanny", "--no-dashboard"], **quiet)
-    return address, sched, worker
 
 
 def _fail_on_two(x: int) -> int:

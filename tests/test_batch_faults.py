@@ -18,11 +18,9 @@ from pathlib import Path
 import pyarrow as pa
 import pytest
 
+from _helpers import CLI, alive_pids, child_pids, make_survey, read_dataset
 from roadvib.batch import load_config, run_batch
-from test_batch import make_survey, read_dataset
-from test_batch_store import _alive, _children
 
-CLI = "import sys; from roadvib.cli import main; sys.exit(main(sys.argv[1:]))"
 N_FILES = 6
 TALLY = {"faults": 0, "rows_lost": 0, "rows_extra": 0}
 
@@ -44,7 +42,7 @@ def _workers(pid: int) -> list[int]:
     import psutil
 
     out = []
-    for c in _children(pid):
+    for c in child_pids(pid):
         try:
             if "spawn_main" in " ".join(psutil.Process(c).cmdline()):
                 out.append(c)
@@ -111,11 +109,11 @@ def test_kill_a_worker_then_the_driver_then_resume(tmp_path: Path, survey: Path,
     try:
         _wait_for(lambda: len(_workers(proc.pid)) >= 2)
         time.sleep(rng.uniform(0.0, 2.0))
-        kids = _children(proc.pid)
+        kids = child_pids(proc.pid)
         proc.kill()
         TALLY["faults"] += 1
         proc.wait(10)
-        _wait_for(lambda: not _alive(kids), timeout=5)
+        _wait_for(lambda: not alive_pids(kids), timeout=5)
     finally:
         proc.kill()
         proc.wait(10)
@@ -177,8 +175,8 @@ def test_kill_the_dask_scheduler_at_a_random_point_then_resume(
     import pyarrow.parquet as pq
 
     import roadvib.batch.runner as runner
+    from _helpers import start_scheduler_and_worker
     from roadvib.cli import main
-    from test_batch_dask import start_scheduler_and_worker
 
     rng = random.Random(5)
     kill_after = rng.randrange(1, 4)

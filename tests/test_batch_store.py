@@ -16,15 +16,13 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 
+from _helpers import CLI, DX, alive_pids, child_pids, iso_road, make_survey, read_dataset
 from roadvib.batch import load_config, run_batch
 from roadvib.batch.lock import OutdirLock
 from roadvib.cli import main
 from roadvib.errors import InputFileError
 from roadvib.io import read_profile, write_profile
 from roadvib.profile import Profile
-from test_batch import DX, iso_road, make_survey, read_dataset
-
-CLI = "import sys; from roadvib.cli import main; sys.exit(main(sys.argv[1:]))"
 
 
 def _duckdb_rows(out: Path, where: str = "true") -> list[tuple]:
@@ -247,28 +245,6 @@ def test_file_size_limit_in_a_real_process(tmp_path: Path, survey: Path) -> None
 
 
 # ---------------------------------------------------------------------- workers die with the driver
-def _children(pid: int) -> list[int]:
-    import psutil
-
-    try:
-        return [c.pid for c in psutil.Process(pid).children(recursive=True)]
-    except psutil.NoSuchProcess:
-        return []
-
-
-def _alive(pids: list[int]) -> list[int]:
-    import psutil
-
-    out = []
-    for p in pids:
-        try:
-            if psutil.Process(p).status() != psutil.STATUS_ZOMBIE:
-                out.append(p)
-        except psutil.NoSuchProcess:
-            pass
-    return out
-
-
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM])
 def test_pool_workers_end_with_the_driver(tmp_path: Path, sig: signal.Signals) -> None:
     """Audit: after kill -9 or SIGTERM of the driver, its pool workers lived on."""
@@ -282,7 +258,7 @@ def test_pool_workers_end_with_the_driver(tmp_path: Path, sig: signal.Signals) -
         deadline = time.monotonic() + 90
         kids: list[int] = []
         while time.monotonic() < deadline:
-            kids = _children(proc.pid)
+            kids = child_pids(proc.pid)
             if len(kids) >= 2 and list((out / "segments").glob("*/*.parquet")):
                 break
             time.sleep(0.05)
@@ -290,9 +266,9 @@ def test_pool_workers_end_with_the_driver(tmp_path: Path, sig: signal.Signals) -
         proc.send_signal(sig)
         proc.wait(30)
         t0 = time.monotonic()
-        while _alive(kids) and time.monotonic() - t0 < 5:
+        while alive_pids(kids) and time.monotonic() - t0 < 5:
             time.sleep(0.05)
-        assert _alive(kids) == [], "workers outlived the driver"
+        assert alive_pids(kids) == [], "workers outlived the driver"
     finally:
         proc.kill()
         proc.wait(10)
