@@ -69,6 +69,16 @@ def _split(text: str, name: str) -> tuple[float, str]:
     return float(m.group(1)), m.group(2).lower()
 
 
+def _in_si(text: str | float, name: str, factors: dict[str, float], default: str, quantity: str,
+           choices: str) -> float:
+    """``text``'s number times the SI factor of its unit (``default`` when it names none)."""
+    value, unit = _split(str(text), name)
+    factor = factors.get(unit or default)
+    if factor is None:
+        raise ParameterError(name, f"unknown {quantity} unit {unit!r} in {text!r} (use {choices})")
+    return value * factor
+
+
 def parse_speed(text: str | float, *, name: str = "speed") -> float:
     """Parse a speed and return it in m/s.
 
@@ -92,11 +102,7 @@ def parse_speed(text: str | float, *, name: str = "speed") -> float:
     >>> parse_speed("10 m/s")
     10.0
     """
-    value, unit = _split(str(text), name)
-    factor = _SPEED_UNITS.get(unit or "km/h")
-    if factor is None:
-        raise ParameterError(name, f"unknown speed unit {unit!r} in {text!r} (use km/h, m/s or mph)")
-    v = value * factor
+    v = _in_si(text, name, _SPEED_UNITS, "km/h", "speed", "km/h, m/s or mph")
     if not np.isfinite(v) or v <= 0:
         raise ParameterError(name, f"speed must be > 0, got {text!r}")
     if v > MAX_SPEED_M_S * (1 + 1e-12):
@@ -127,11 +133,7 @@ def parse_length(text: str | float, *, name: str = "length", positive: bool = Tr
     >>> parse_length("250mm")
     0.25
     """
-    value, unit = _split(str(text), name)
-    factor = _LENGTH_UNITS.get(unit or "m")
-    if factor is None:
-        raise ParameterError(name, f"unknown length unit {unit!r} in {text!r} (use m, mm, cm, km, mi)")
-    x = value * factor
+    x = _in_si(text, name, _LENGTH_UNITS, "m", "length", "m, mm, cm, km, mi")
     if not np.isfinite(x) or (positive and x <= 0):
         raise ParameterError(name, f"length must be > 0, got {text!r}")
     return x
