@@ -213,6 +213,16 @@ def _spectrum(model: VehicleModel, profile: Profile, v: float, outs: Sequence[st
     return val
 
 
+def _checked(vehicle: str | VehicleModel | None, speed_m_s: float,
+             band: tuple[float, float]) -> tuple[VehicleModel, float, tuple[float, float]]:
+    """The vehicle loaded, the speed (m/s, > 0) and the band (cycles/m) checked."""
+    model = load_vehicle(vehicle)
+    v = float(speed_m_s)
+    if not np.isfinite(v) or v <= 0:
+        raise ParameterError("speed", f"must be > 0 m/s, got {speed_m_s!r}")
+    return model, v, check_band(band)
+
+
 def _filtered(model: VehicleModel, profile: Profile, v: float, outs: Sequence[str],
               band: tuple[float, float], track: int, full_grid: bool = False) -> _Filtered:
     Yk, n, N, nz, kmax = _spectrum(model, profile, v, outs, band, track)
@@ -263,11 +273,7 @@ def response_along(
     AlongRoad
         Signals sampled at ``dx_out <= 1/(4 n2)`` along the front-axle chainage.
     """
-    model = load_vehicle(vehicle)
-    v = float(speed_m_s)
-    if not np.isfinite(v) or v <= 0:
-        raise ParameterError("speed", f"must be > 0 m/s, got {speed_m_s!r}")
-    n1, n2 = check_band(band)
+    model, v, (n1, n2) = _checked(vehicle, speed_m_s, band)
     outs = tuple(outputs)
     F = _filtered(model, profile, v, outs, (n1, n2), track)
     Yk = F.Yk
@@ -376,11 +382,7 @@ def comfort_along(
     ``full_grid=True`` samples the result on the profile's own grid (``dx``), as the
     repair planner needs to add the response to a local change of the road.
     """
-    model = load_vehicle(vehicle)
-    v = float(speed_m_s)
-    if not np.isfinite(v) or v <= 0:
-        raise ParameterError("speed", f"must be > 0 m/s, got {speed_m_s!r}")
-    n1, n2 = check_band(band)
+    model, v, (n1, n2) = _checked(vehicle, speed_m_s, band)
     outs = comfort_outputs(model)
     F = _filtered(model, profile, v, outs, (n1, n2), track, full_grid=full_grid)
     axes, C = _axis_transfer(model, list(outs), F.n, v)
