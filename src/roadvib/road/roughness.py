@@ -44,10 +44,10 @@ import numpy as np
 
 from roadvib.errors import AnalysisError, ParameterError
 from roadvib.profile import Profile
-from roadvib.road.plausibility import check_iri_sampling
 from roadvib.results import column_records, concise_repr, table_frame
 from roadvib.road._iri_kernels import rs_series, segment_sums
 from roadvib.road._ride_kernels import continuous_rs, rs_series4, sliding_mean
+from roadvib.road.plausibility import check_iri_sampling
 from roadvib.standards import astm_e1926 as e1926
 from roadvib.units import in_per_mi_from_m_per_km
 
