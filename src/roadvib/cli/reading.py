@@ -27,8 +27,8 @@ import typer
 
 from roadvib.errors import ParameterError
 from roadvib.profile import Profile
-from roadvib.road.plausibility import ImplausibleProfileError
 from roadvib.profile.quality import DataWarning
+from roadvib.road.plausibility import ImplausibleProfileError
 from roadvib.units import parse_length
 
 __all__ = ["READ_OPTION_NAMES", "ReadOptions", "read_profile_option", "reads_profile"]
