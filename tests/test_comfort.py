@@ -157,9 +157,23 @@ def test_vibration_total_value_and_summary() -> None:
     assert vibration_total_value({"z": 0.3, "ry": 0.5}) == pytest.approx(math.hypot(0.3, 0.4 * 0.5))
     d = comfort_summary({"cg": {"z": 0.4, "ry": 0.2}, "rear": {"z": 0.7}}, method="time",
                         x_m={"cg": 0.0, "rear": -1.0})
-    assert d["a_w_m_s2"] == 0.4 and d["class"] == "a little uncomfortable" and d["point"] == "cg"
-    assert d["points"]["rear"]["class"] == "fairly uncomfortable"
-    assert d["points"]["cg"]["axes"]["ry"] == {"weighting": "We", "k": 0.4, "a_w": 0.2}
+    assert d.a_w_m_s2 == 0.4 and d.comfort_class == "a little uncomfortable" and d.point == "cg"
+    assert d.at("rear").comfort_class == "fairly uncomfortable" and d.at("rear").x_m == -1.0
+    assert d.at("cg").a_w_of("ry") == 0.2 and d.at("cg").weightings == ("Wk", "We")
+    assert d.vibration_total_value_m_s2 == pytest.approx(math.hypot(0.4, 0.4 * 0.2))
+    j = d.to_dict()
+    assert j["a_w_m_s2"] == 0.4 and j["class"] == "a little uncomfortable" and j["point"] == "cg"
+    assert j["points"]["rear"]["class"] == "fairly uncomfortable"
+    assert j["points"]["cg"]["axes"]["ry"] == {"weighting": "We", "k": 0.4, "a_w": 0.2}
+    assert list(j) == ["standard", "method", "point", "a_w_m_s2", "class", "classes",
+                       "vibration_total_value_m_s2", "points"]
+    assert list(j["points"]["cg"]) == ["x_m", "a_w_m_s2", "class", "classes",
+                                       "vibration_total_value_m_s2", "axes"]
+    assert j["method"] == "time" and j["standard"] == "ISO 2631-1:1997"
+    f = d.to_frame()
+    assert f["a_w"].tolist() == [0.4, 0.2, 0.7] and f["point"].tolist() == ["cg", "cg", "rear"]
+    with pytest.raises(ParameterError, match="no seat point"):
+        d.at("driver")
 
 
 def test_seat_axes_half_and_quarter() -> None:
@@ -186,7 +200,7 @@ def test_seat_above_front_axle_equals_body_front_output() -> None:
     d = spectral_comfort(car, f, V, S, seats=[SeatPoint("front", b)])
     H = car.frf(f, V, ["body_front_acceleration"]).values[0, 0]
     ref = weighted_rms_from_psd(f, np.abs(H) ** 2 * S, "Wk")
-    assert d["a_w_m_s2"] == pytest.approx(ref, rel=1e-10)
+    assert d.a_w_m_s2 == pytest.approx(ref, rel=1e-10)
 
 
 def test_time_comfort_needs_outputs() -> None:

@@ -45,7 +45,7 @@ def test_along_road_a_v_is_the_spectral_comfort_value():
     f = np.linspace(0.25, 250.0, 20000)
     sp = response("C", 25.0, band=(0.01, 10.0))
     c = spectral_comfort(load_vehicle(), f, 25.0, sp.road.temporal_psd(f, 25.0))
-    assert a_v == pytest.approx(c["vibration_total_value_m_s2"], rel=0.06)
+    assert a_v == pytest.approx(c.vibration_total_value_m_s2, rel=0.06)
     assert ca.axes == ("z", "ry")
     # a_v combines the weighted axes; the vertical axis alone is smaller
     assert math.sqrt(float(np.mean(ca.weighted[0] ** 2))) < a_v

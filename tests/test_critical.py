@@ -22,10 +22,12 @@ def test_harmful_wavelengths_are_v_over_f():
     model = load_vehicle()
     hw = harmful_wavelengths(model, V120)
     for h, m in zip(hw, model.modes(), strict=True):
-        assert h["wavelength_m"] == pytest.approx(V120 / m.undamped_hz, rel=1e-12)
+        assert h.wavelength_m == pytest.approx(V120 / m.undamped_hz, rel=1e-12)
+        assert h.spatial_frequency_cycles_per_m == pytest.approx(1 / h.wavelength_m, rel=1e-12)
+        assert h.to_dict()["frequency_hz"] == m.undamped_hz and h.mode == m.label
     # the paper's "2.85 and 34 m at 120 km/h": bounce ≈ 32 m, wheel hop ≈ 2.8 m
-    assert hw[0]["mode"] == "bounce" and 30 < hw[0]["wavelength_m"] < 35
-    assert 2.7 < hw[-1]["wavelength_m"] < 2.9
+    assert hw[0].mode == "bounce" and hw[0].index == 1 and 30 < hw[0].wavelength_m < 35
+    assert 2.7 < hw[-1].wavelength_m < 2.9
 
 
 def test_critical_speeds_hit_filter_maxima():
@@ -50,7 +52,7 @@ def test_wavelength_bands_sum_and_point_at_bounce():
     bc = wavelength_contributions(r)
     np.testing.assert_allclose(bc.mean_square.sum(-1), r.mean_square[:, 0], rtol=1e-12)
     lam = dominant_wavelength(r, "heave_acceleration")
-    assert lam == pytest.approx(harmful_wavelengths(None, V120)[0]["wavelength_m"], rel=0.1)
+    assert lam == pytest.approx(harmful_wavelengths(None, V120)[0].wavelength_m, rel=0.1)
 
 
 def test_undulating_road_spectrum_drives_first_body_mode(undulating_road):
@@ -59,9 +61,11 @@ def test_undulating_road_spectrum_drives_first_body_mode(undulating_road):
     prof = undulating_road(seed=1)
     r = response(prof, V120, outputs=["heave_acceleration"], band=(0.01, 10.0))
     bc = wavelength_contributions(r)
-    top = bc.ranked("heave_acceleration")[0]
-    assert top["wavelength_min_m"] <= 34.0 <= top["wavelength_max_m"]
-    assert top["fraction"] > 0.3
+    ranked = bc.ranked("heave_acceleration")
+    top = ranked[0]
+    assert top.wavelength_min_m <= 34.0 <= top.wavelength_max_m
+    assert top.fraction > 0.3
+    assert [b.mean_square for b in ranked] == sorted(bc.mean_square[0][bc.mean_square[0] > 0], reverse=True)
     assert dominant_wavelength(r, "heave_acceleration") == pytest.approx(34.0, rel=0.1)
     # without the undulation the same band holds far less
     base = response(RoadSpectrum.iso_class("A"), V120, outputs=["heave_acceleration"])

@@ -151,6 +151,6 @@ def test_comfort_along_energy_average_matches_time_domain(road):
         ca = comfort_along(prof, v)
         along = float(np.sqrt(np.mean(ca.a_v2[ca.chainage_m >= skip])))
         r = simulate(model, _refined(prof, 160.0, v), v, comfort_outputs(model))
-        hist = {o: h[r.distance_m >= skip] for o, h in r.histories().items()}
-        ref = time_comfort(hist, 1.0 / r.dt, model)["vibration_total_value_m_s2"]
+        hist = {o: h[r.distance_m >= skip] for o, h in r.histories.items()}
+        ref = time_comfort(hist, 1.0 / r.dt, model).vibration_total_value_m_s2
         assert along == pytest.approx(ref, rel=0.03), kmh

@@ -83,14 +83,14 @@ def test_welch_segments_cover_the_whole_profile(sorel: Profile) -> None:
 @pytest.mark.parametrize("kmh", [40, 80, 120])
 def test_sorel_spectral_agrees_with_time_domain_default(sorel: Profile, car, kmh: float) -> None:
     v = kmh / 3.6
-    t = simulate(car, sorel, v, OUTS).rms()  # the default start: no skip needed
+    t = simulate(car, sorel, v, OUTS)  # the default start: no skip needed
     ref = None
     for band in BANDS:
         r = response(sorel, v, vehicle=car, band=band, outputs=OUTS)
         heave, pitch = r.rms[:, 0]
         # measured: heave -3.1 / +1.0 / -3.0 %, pitch +2.5 / +1.2 / +0.1 % at 40 / 80 / 120 km/h
-        assert heave == pytest.approx(t["heave_acceleration"], rel=0.05)
-        assert pitch == pytest.approx(t["pitch_acceleration"], rel=0.05)
+        assert heave == pytest.approx(t.rms_of("heave_acceleration"), rel=0.05)
+        assert pitch == pytest.approx(t.rms_of("pitch_acceleration"), rel=0.05)
         if ref is None:
             ref = r.rms[:, 0]
         np.testing.assert_allclose(r.rms[:, 0], ref, rtol=0.05)  # the band adds little
@@ -107,14 +107,14 @@ def test_long_seeded_roads_agree_with_time_domain(car, seed: int) -> None:
     p = iso8608_profile(2000.0, 0.05, iso_class="C", seed=seed)
     for kmh in (40, 80, 120):
         v = kmh / 3.6
-        t = simulate(car, p, v, OUTS).rms()
+        t = simulate(car, p, v, OUTS)
         for band in BANDS:
             r = response(p, v, vehicle=car, band=band, outputs=OUTS)
-            np.testing.assert_allclose(r.rms[:, 0], [t[o] for o in OUTS], rtol=0.05)
+            np.testing.assert_allclose(r.rms[:, 0], t.rms, rtol=0.05)
 
 
 def test_time_domain_start_has_no_jolt(sorel: Profile, car) -> None:
     # the first 20 m hardly change the RMS (a car started at rest added 17 % at 80 km/h)
     r = simulate(car, sorel, 80 / 3.6, OUTS)
-    a, b = r.rms(), r.rms(skip_m=20.0)
-    assert a["heave_acceleration"] == pytest.approx(b["heave_acceleration"], rel=0.03)
+    a, b = r, r.skip(skip_m=20.0)
+    assert a.rms_of("heave_acceleration") == pytest.approx(b.rms_of("heave_acceleration"), rel=0.03)

@@ -132,22 +132,22 @@ def test_random_road_rms_matches_spectral_within_3_percent() -> None:
             "body_rear"]
     r = simulate(car, road, V, outs)
     skip = 200.0  # m of initial transient
-    rms_t = r.rms(skip_m=skip)
+    rms_t = r.skip(skip_m=skip)
     n = np.geomspace(band[0], band[1], 40001)
     f = n * V
     H = car.frf(f, V, outs).values[:, 0, :]
     G = gd * (n / 0.1) ** -2
     for i, o in enumerate(outs):
         rms_s = float(np.sqrt(np.trapezoid(np.abs(H[i]) ** 2 * G, n)))
-        assert rms_t[o] == pytest.approx(rms_s, rel=0.03), o
+        assert rms_t.rms[i] == pytest.approx(rms_s, rel=0.03), o
     # the same for ISO 2631-1 weighted comfort (time vs spectral)
     S = G / V
     spec = spectral_comfort(car, f, V, S)
-    hist = simulate(car, road, V, ["heave_acceleration", "pitch_acceleration"]).histories(skip_m=skip)
+    hist = simulate(car, road, V, ["heave_acceleration", "pitch_acceleration"]).skip(skip_m=skip).histories
     tim = time_comfort(hist, 1.0 / r.dt, car)
-    assert tim["a_w_m_s2"] == pytest.approx(spec["a_w_m_s2"], rel=0.03)
-    assert tim["points"]["cg"]["axes"]["ry"]["a_w"] == pytest.approx(
-        spec["points"]["cg"]["axes"]["ry"]["a_w"], rel=0.03)
+    assert tim.method == "time" and spec.method == "spectral"
+    assert tim.a_w_m_s2 == pytest.approx(spec.a_w_m_s2, rel=0.03)
+    assert tim.at("cg").a_w_of("ry") == pytest.approx(spec.at("cg").a_w_of("ry"), rel=0.03)
 
 
 def test_initial_state_is_static_equilibrium_on_a_flat_offset_road() -> None:
@@ -180,16 +180,20 @@ def test_result_object() -> None:
     r = simulate(car, road, 20.0, ["heave_acceleration", "pitch"])
     assert r.values.shape == (2, r.time_s.size) and r.units == ("m/s²", "rad")
     assert r.dt == pytest.approx(0.01 / 20.0)
-    rms = r.rms(skip_s=0.5)
+    after = r.skip(skip_s=0.5)
     tail = r["pitch"][r.time_s >= 0.5 - 1e-12]
-    assert rms["pitch"] == pytest.approx(float(np.sqrt(np.mean(tail ** 2))))
+    assert after.rms_of("pitch") == pytest.approx(float(np.sqrt(np.mean(tail ** 2))))
+    assert after.rms[1] == after.rms_of("pitch") and after.time_s[0] == pytest.approx(0.5)
+    assert after.rms.shape == (2,) and r.rms[1] == pytest.approx(float(np.sqrt(np.mean(r["pitch"] ** 2))))
+    np.testing.assert_array_equal(after.histories["pitch"], tail)
     d = r.to_dict(histories=True, skip_s=0.5)
     assert set(d["rms"]) == {"heave_acceleration", "pitch"} and d["units"]["pitch"] == "rad"
+    assert d["rms"]["pitch"] == after.rms_of("pitch") and d["n_samples"] == r.time_s.size
     assert len(d["histories"]["time_s"]) == r.time_s.size
     df = r.to_frame()
     assert list(df.columns) == ["time_s", "distance_m", "heave_acceleration", "pitch"]
     with pytest.raises(AnalysisError):
-        r.rms(skip_s=1e6)
+        r.skip(skip_s=1e6)
     with pytest.raises(ParameterError):
         r["heave"]
 

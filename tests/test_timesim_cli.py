@@ -35,7 +35,7 @@ def test_json_rms_and_comfort(road_csv: Path, capsys: pytest.CaptureFixture[str]
     car = load_vehicle("barbosa2012")
     r = simulate(car, read_profile(road_csv).detrend("linear"), 20.0, ["heave_acceleration", "pitch"])
     for o in ("heave_acceleration", "pitch"):
-        assert d["rms"][o] == pytest.approx(r.rms(skip_m=20.0)[o], rel=1e-6)
+        assert d["rms"][o] == pytest.approx(r.skip(skip_m=20.0).rms_of(o), rel=1e-6)
     c = d["comfort"]
     assert c["method"] == "time" and set(c["points"]) == {"driver"} and c["class"]
     assert c["points"]["driver"]["x_m"] == 0.3

@@ -111,7 +111,7 @@ def test_weighting_matches_response_and_comfort(half_problem):
     aw = p.evaluate(p.start).comfort[0, 0, 0]
     f = np.geomspace(0.25, 250.0, 6000)
     ref = spectral_comfort(load_vehicle("barbosa2012"), f, 25.0, RoadSpectrum.iso_class("C").temporal_psd(f, 25.0))
-    assert aw == pytest.approx(ref["a_w_m_s2"], rel=3e-3)
+    assert aw == pytest.approx(ref.a_w_m_s2, rel=3e-3)
 
 
 def test_pareto_front_is_a_trade_off(half_problem):

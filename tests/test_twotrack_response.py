@@ -106,9 +106,9 @@ def test_measured_two_track_profile_matches_timesim(car, road2):
     outs = ["heave_acceleration", "roll_acceleration"]
     r = response(road2, 20.0, vehicle=car, outputs=outs)
     assert r.inputs.coherence == "measured" and not r.note
-    t = simulate(car, road2, 20.0, outs).rms(skip_m=50.0)
+    t = simulate(car, road2, 20.0, outs).skip(skip_m=50.0)
     for o in outs:
-        assert r.rms_of(o) == pytest.approx(t[o], rel=0.03)
+        assert r.rms_of(o) == pytest.approx(t.rms_of(o), rel=0.03)
     # the PSD integrates to the RMS and band contributions add up
     np.testing.assert_allclose(np.sqrt((r.psd[:, 0] * r.weights[0]).sum(-1)), r.rms[:, 0], rtol=1e-9)
     _, contrib = r.band_mean_square()
@@ -172,7 +172,7 @@ def test_analyze_runs_for_vehicles(name):
     for o in ("roll_acceleration", "seat_acceleration"):
         assert (o in outs) == (o in model.output_names())
     assert np.all(np.isfinite(res.response.rms)) and np.all(res.response.rms[:2] > 0)
-    assert np.isfinite(res.comfort["a_w_m_s2"])
+    assert np.isfinite(res.comfort.a_w_m_s2)
     if "roll" in model.output_specs():
         assert "one track" in res.response.note and "one track" in res.locate.note
 

@@ -15,7 +15,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -32,7 +32,12 @@ from roadvib.road import roughness as _roughness
 from roadvib.road import spectrum as _spectrum
 from roadvib.serialize import to_jsonable
 from roadvib.vehicle import VehicleModel, load_vehicle
+from roadvib.vehicle.base import Mode
 from roadvib.vehicle.frf import FRF
+from roadvib.vocab import PlanStrategy
+
+if TYPE_CHECKING:
+    from roadvib.road.ride_quality import RideQuality
 
 __all__ = ["DEFAULT_SPEED_M_S", "DEFAULT_SWEEP_M_S", "AnalysisResult", "analyze", "plan_road"]
 
@@ -44,7 +49,7 @@ FRF_SPEEDS_M_S = (25.6 / 3.6, 120.0 / 3.6)
 """Speeds of the paper's Figures 5 and 7, m/s."""
 
 
-@dataclass(eq=False)
+@dataclass(frozen=True, eq=False)
 class AnalysisResult:
     """Everything :func:`analyze` computed (SI units throughout).
 
@@ -73,9 +78,10 @@ class AnalysisResult:
     sweep
         RMS versus speed (no PSD).
     comfort
-        ISO 2631-1 comfort dict at the design speed.
+        ISO 2631-1 comfort at the design speed (:class:`roadvib.response.comfort.Comfort`).
     harmful
-        Harmful wavelength per mode at the design speed.
+        Harmful wavelength per mode at the design speed
+        (:class:`roadvib.response.critical.HarmfulWavelength`).
     critical
         Critical speeds (wheelbase filter maxima on modes).
     contributions
@@ -94,22 +100,22 @@ class AnalysisResult:
     profile: Profile
     vehicle: VehicleModel
     speed_m_s: float
-    iri: Any
-    spectrum: Any
-    iso8608: dict[str, Any]
-    peaks: dict[str, list[Any]]
-    modes: list[Any]
+    iri: _roughness.IRISegments
+    spectrum: _spectrum.SpatialSpectrum
+    iso8608: dict[str, _spectrum.ISO8608Fit]
+    peaks: dict[str, list[_spectrum.Peak]]
+    modes: list[Mode]
     frf: dict[str, FRF]
-    response: Any
-    sweep: Any
-    comfort: dict[str, Any]
-    harmful: list[dict[str, Any]]
-    critical: list[Any]
-    contributions: Any
-    locate: Any
-    plan: Any = None
+    response: _response.Response
+    sweep: _response.Response
+    comfort: _comfort.Comfort
+    harmful: list[_critical.HarmfulWavelength]
+    critical: list[_critical.CriticalSpeed]
+    contributions: _critical.BandContributions
+    locate: _locate.LocateResult
+    plan: _repair_plan.PlanResult
+    ride: RideQuality
     provenance: dict[str, Any] = field(default_factory=dict)
-    ride: Any = None
 
     # ------------------------------------------------------------------ summaries
     @property
@@ -129,9 +135,8 @@ class AnalysisResult:
         the plan's repaired length and number of repairs, and the worst (at most three) of
         the sections to repair, ``worst_sections``."""
         worst = [s.to_dict() for s in self.locate.sections[:3]]
-        before = self.plan.before if self.plan is not None else None
-        wins = (None if self.plan is None or not self.plan.target.is_comfort
-                else self.plan.target.window_values(self.plan.before)[0])
+        before = self.plan.before
+        wins = self.plan.target.window_values(before)[0] if self.plan.target.is_comfort else None
         return {
             "name": self.profile.name,
             "length_m": self.profile.length,
@@ -140,20 +145,18 @@ class AnalysisResult:
             "iri_condition": str(_roughness.classify_iri(np.array([self.mean_iri_m_per_km]))[0]),
             "iso8608_class": self.iso_class,
             "speed_m_s": self.speed_m_s,
-            "a_v_m_s2": self.comfort["vibration_total_value_m_s2"],
-            "a_w_m_s2": self.comfort["a_w_m_s2"],
-            "comfort_class": self.comfort["class"],
-            "a_v_along_m_s2": None if before is None else float(before.a_v_overall_m_s2[0]),
-            "a_v_segments_m_s2": None if before is None else [float(before.a_v_m_s2[0].min()),
-                                                              float(before.a_v_m_s2[0].max())],
+            "a_v_m_s2": self.comfort.vibration_total_value_m_s2,
+            "a_w_m_s2": self.comfort.a_w_m_s2,
+            "comfort_class": self.comfort.comfort_class,
+            "a_v_along_m_s2": float(before.a_v_overall_m_s2[0]),
+            "a_v_segments_m_s2": [float(before.a_v_m_s2[0].min()), float(before.a_v_m_s2[0].max())],
             "a_v_windows_m_s2": None if wins is None else [float(wins.min()), float(wins.max())],
-            "criterion": None if self.plan is None else str(self.plan.target),
-            "sections_to_repair": (len(self.locate.sections) if self.plan is None
-                                   else len(self.plan.target.sections(self.plan.before))),
-            "plan_met": None if self.plan is None else bool(self.plan.met),
-            "plan_repaired_m": None if self.plan is None else float(self.plan.repaired_length_m),
-            "plan_repairs": None if self.plan is None else len(self.plan.repairs),
-            "plan_note": None if self.plan is None else self.plan.note,
+            "criterion": str(self.plan.target),
+            "sections_to_repair": len(self.plan.target.sections(before)),
+            "plan_met": bool(self.plan.met),
+            "plan_repaired_m": float(self.plan.repaired_length_m),
+            "plan_repairs": len(self.plan.repairs),
+            "plan_note": self.plan.note,
             "worst_sections": worst,
         }
 
@@ -201,12 +204,12 @@ class AnalysisResult:
                 "rms": {o: self.sweep.rms[i] for i, o in enumerate(self.sweep.outputs)},
                 "units": {o: self.sweep.units[i] for i, o in enumerate(self.sweep.outputs)},
             },
-            "comfort": self.comfort,
-            "harmful_wavelengths": self.harmful,
+            "comfort": self.comfort.to_dict(),
+            "harmful_wavelengths": [h.to_dict() for h in self.harmful],
             "critical_speeds": [c.to_dict() for c in self.critical],
             "locate": self.locate.to_dict(),
-            "plan": None if self.plan is None else self.plan.to_dict(),
-            "ride_quality": None if self.ride is None else self.ride.to_dict(),
+            "plan": self.plan.to_dict(),
+            "ride_quality": self.ride.to_dict(),
             "provenance": self.provenance,
         })
 
@@ -407,9 +410,9 @@ def plan_road(
     candidates: Sequence[Any] | None = None,
     cost_per_m: float | dict[str, float] = 1.0,
     traffic: float = 1.0,
-    strategy: str = "greedy",
-    located: Any = None,
-) -> Any:
+    strategy: PlanStrategy = "greedy",
+    located: _locate.LocateResult | None = None,
+) -> _repair_plan.PlanResult:
     """The repair plan of a road, as ``roadvib analyze`` and ``roadvib plan`` both make it.
 
     The criterion judges windows of ``window_m`` every half window (the windows of
@@ -453,5 +456,5 @@ def plan_road(
     tgt = dataclasses.replace(tgt, window_segments=2)
     return _repair_plan.plan(profile, speeds_m_s, target=tgt, vehicle=vehicle if not isinstance(vehicle, Path)
                              else str(vehicle), candidates=candidates, cost_per_m=cost_per_m, traffic=traffic,
-                             strategy=strategy,  # type: ignore[arg-type]
+                             strategy=strategy,
                              segment_length_m=0.5 * window_m, band=band, located=located)

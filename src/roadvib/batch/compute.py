@@ -283,7 +283,7 @@ def _response(chunk: Profile, config: BatchConfig, models: dict[str, Any], seg0:
                         f = np.geomspace(v * n1, v * n2, 1200)
                         c = comfort.spectral_comfort(model, f, v, r.road.temporal_psd(f, v))
                         # the ISO 2631-1 comfort value a_v (weighted axes with their factors) and its label
-                        aw, cls = float(c["vibration_total_value_m_s2"]), str(c["class"])
+                        aw, cls = float(c.vibration_total_value_m_s2), str(c.comfort_class)
                         aw_max[j] = np.nanmax([aw_max[j], aw])
                         timings["comfort"] = timings.get("comfort", 0.0) + time.perf_counter() - tc
                     values = [seg0 + j, _TRACKS[k], float(a), float(b), label, float(v * 3.6),

@@ -99,15 +99,16 @@ def response_cmd(
     *,
     read: ReadOptions,
 ) -> None:
-    from roadvib.response.comfort import spectral_comfort
+    from roadvib.response.comfort import Comfort, spectral_comfort
     from roadvib.response.critical import (
         critical_speeds,
         harmful_wavelengths,
         wavelength_contributions,
     )
     from roadvib.response.spectral import response
-    from roadvib.road.input_spectrum import COHERENCE_MODELS, RoadSpectrum
+    from roadvib.road.input_spectrum import RoadSpectrum
     from roadvib.vehicle import load_vehicle
+    from roadvib.vocab import COHERENCE_MODELS
 
     given = [x is not None for x in (profile, iso_class, gd_n0)]
     if sum(given) != 1:
@@ -133,10 +134,10 @@ def response_cmd(
     if coherence is not None and coherence not in COHERENCE_MODELS:
         raise ParameterError("--coherence", f"expected one of {', '.join(COHERENCE_MODELS)}, got {coherence!r}")
     width = None if track_width is None else parse_length(track_width, name="--track-width")
-    r = response(road, v, vehicle=model, outputs=outs, band=(n1, n2), coherence=coherence,  # type: ignore[arg-type]
+    r = response(road, v, vehicle=model, outputs=outs, band=(n1, n2), coherence=coherence,
                  track_width_m=width)
 
-    def comfort_at(k: int) -> dict[str, Any]:
+    def comfort_at(k: int) -> Comfort:
         sel = r.weights[k] > 0
         f = r.frequency_hz[sel]
         return spectral_comfort(model, f, float(v[k]), r.road_psd(k)[..., sel])
@@ -144,22 +145,22 @@ def response_cmd(
     modes = [m.to_dict() for m in model.modes()]
     if v.size == 1:
         data = r.to_dict(0)
-        data["comfort"] = comfort_at(0)
+        data["comfort"] = comfort_at(0).to_dict()
         data["modes"] = modes
         data["harmful_wavelengths"] = [
-            {"mode": h["mode"], "frequency_hz": h["frequency_hz"], "wavelength_m": h["wavelength_m"]}
+            {"mode": h.mode, "frequency_hz": h.frequency_hz, "wavelength_m": h.wavelength_m}
             for h in harmful_wavelengths(model, float(v[0]))
         ]
         bc = wavelength_contributions(r)
-        data["wavelength_bands"] = {o: bc.ranked(o, top=3) for o in r.outputs[:2]}
+        data["wavelength_bands"] = {o: [b.to_dict() for b in bc.ranked(o, top=3)] for o in r.outputs[:2]}
     else:
         data = r.to_dict(None)
         comforts = [comfort_at(k) for k in range(v.size)]
         data["comfort"] = {
-            "standard": comforts[0]["standard"],
-            "a_w_m_s2": [c["a_w_m_s2"] for c in comforts],
-            "class": [c["class"] for c in comforts],
-            "vibration_total_value_m_s2": [c["vibration_total_value_m_s2"] for c in comforts],
+            "standard": comforts[0].standard,
+            "a_w_m_s2": [c.a_w_m_s2 for c in comforts],
+            "class": [c.comfort_class for c in comforts],
+            "vibration_total_value_m_s2": [c.vibration_total_value_m_s2 for c in comforts],
         }
         data["modes"] = modes
         data["critical_speeds"] = [c.to_dict() for c in critical_speeds(model)]
@@ -241,7 +242,10 @@ def locate_cmd(
     read: ReadOptions,
 ) -> None:
     from roadvib.decisions.locate import locate
+    from roadvib.vocab import LOCATE_FOCUSES
 
+    if focus not in LOCATE_FOCUSES:
+        raise ParameterError("focus", f"unknown focus {focus!r} (harmful, full)")
     prof = read.read(profile)
     res = locate(
         prof, parse_speed(speed, name="--speed"), vehicle=vehicle, window_m=parse_length(window, name="--window"),

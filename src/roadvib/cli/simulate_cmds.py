@@ -87,7 +87,7 @@ def simulate_cmd(
         extra, points = [], []  # no heave output: no comfort
     with progress_status(quiet, f"simulating {prof.length:.0f} m"):
         r = simulate(model, prof, v, outs + extra)
-    hist = r.histories(skip_m=skip_m)
+    hist = r.skip(skip_m=skip_m).histories
     full = r.to_dict(skip_m=skip_m)
     data: dict[str, Any] = {
         "speed_m_s": v,
@@ -108,7 +108,7 @@ def simulate_cmd(
     if "note" in full:
         data["note"] = full["note"]
     if points:
-        data["comfort"] = time_comfort(hist, 1.0 / r.dt, model, seats=points)
+        data["comfort"] = time_comfort(hist, 1.0 / r.dt, model, seats=points).to_dict()
         if 0.5 / r.dt < 80.0:
             data["comfort"]["note"] = (f"sampling {1 / r.dt:.4g} Hz: content above {0.5 / r.dt:.4g} Hz "
                                        "(of the 0.5-80 Hz weighting range) is not simulated")

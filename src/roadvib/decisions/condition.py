@@ -38,7 +38,7 @@ from __future__ import annotations
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
@@ -51,6 +51,7 @@ from roadvib.road.roughness import iri_segments
 from roadvib.standards.iso_2631_1 import comfort_class
 from roadvib.vehicle.base import VehicleModel
 from roadvib.vehicle.library import load_vehicle
+from roadvib.vocab import TargetKind
 
 __all__ = ["DEFAULT_A_V_LIMIT_M_S2", "ConditionEvaluator", "LocalResponse", "PlanTarget", "RepairCriterion", "RoadCondition",
            "parse_target", "road_condition"]
@@ -159,7 +160,7 @@ class PlanTarget:
     25 m step of :func:`roadvib.decisions.locate.locate`.
     """
 
-    kind: Literal["av", "aw", "iri", "max_iri"] = "av"
+    kind: TargetKind = "av"
     value: float = DEFAULT_A_V_LIMIT_M_S2
     max_iri_m_per_km: float | None = None
     window_segments: int = 1

@@ -60,6 +60,7 @@ from roadvib.road.input_spectrum import DEFAULT_BAND, check_band
 from roadvib.standards.iso_2631_1 import comfort_class
 from roadvib.vehicle.base import VehicleModel
 from roadvib.vehicle.library import load_vehicle
+from roadvib.vocab import LOCATE_FOCUSES, LocateFocus
 
 __all__ = ["AlongRoad", "ComfortAlong", "LocateResult", "Section", "comfort_along", "comfort_outputs", "harmful_band",
            "locate", "response_along"]
@@ -212,7 +213,7 @@ def locate(
     relative_threshold: float | None = None,
     track: int = 0,
     bands_per_octave: int = 6,
-    focus: str = "full",
+    focus: LocateFocus = "full",
 ) -> LocateResult:
     """The sections of a road whose ISO 2631-1 comfort value exceeds a threshold, ranked.
 
@@ -277,7 +278,7 @@ def locate(
         raise ParameterError("threshold", f"must be > 0 m/s^2, got {threshold_m_s2!r}")
     if relative_threshold is not None and not relative_threshold > 0:
         raise ParameterError("relative_threshold", f"must be > 0, got {relative_threshold!r}")
-    if focus not in ("harmful", "full"):
+    if focus not in LOCATE_FOCUSES:
         raise ParameterError("focus", f"unknown focus {focus!r} (harmful, full)")
     n1, n2 = check_band(band)
     v = float(speed_m_s)

@@ -32,7 +32,7 @@ import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
@@ -44,6 +44,7 @@ from roadvib.results import concise_repr, records_frame
 from roadvib.road.input_spectrum import DEFAULT_BAND
 from roadvib.vehicle.base import VehicleModel
 from roadvib.vehicle.library import load_vehicle
+from roadvib.vocab import PlanStrategy
 
 __all__ = [
     "PlanResult",
@@ -280,7 +281,7 @@ def plan(
     candidates: Sequence[Repair] | None = None,
     cost_per_m: float | dict[str, float] = 1.0,
     traffic: float = 1.0,
-    strategy: Literal["greedy", "exact"] = "greedy",
+    strategy: PlanStrategy = "greedy",
     segment_length_m: float = 100.0,
     max_exact_sections: int = 8,
     band: tuple[float, float] = DEFAULT_BAND,

@@ -34,7 +34,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 import scipy.ndimage
@@ -43,10 +43,10 @@ import scipy.signal
 from roadvib.errors import ParameterError
 from roadvib.profile import Profile
 from roadvib.standards import iso_8608
+from roadvib.vocab import RepairMethod
 
 __all__ = ["Repair", "apply_repairs", "repair_window"]
 
-RepairMethod = Literal["band", "class", "grind"]
 GRINDER_REFERENCE_M = 7.62
 """Default grinding reference length, m (25 ft)."""
 

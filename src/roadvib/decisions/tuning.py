@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 import scipy.optimize
@@ -36,6 +36,7 @@ from roadvib.limits import check_allocation
 from roadvib.results import column_records, concise_repr, records_frame, table_frame
 from roadvib.standards.iso_2631_1 import comfort_class
 from roadvib.vehicle.base import VehicleModel
+from roadvib.vocab import DesignMapQuantity, TuningObjective
 
 __all__ = [
     "DesignMap",
@@ -71,7 +72,7 @@ class DesignMap:
     evaluation: Evaluation
     variables: tuple[str, ...]
 
-    def grid(self, what: Literal["objective", "travel", "tyre", "feasible"] = "objective") -> np.ndarray:
+    def grid(self, what: DesignMapQuantity = "objective") -> np.ndarray:
         """A quantity on the grid, shape ``(len(axes[1]), len(axes[0]), …)`` (y rows, x columns)
         for two variables."""
         a = getattr(self.evaluation, what)
@@ -165,7 +166,7 @@ class _Cached:
     point and its ``d`` perturbations evaluated in one batched call."""
 
     def __init__(self, problem: TuningProblem, scale: float, tyre_limit: float | None,
-                 objective: Literal["comfort", "tyre"] = "comfort", h: float = 1e-5) -> None:
+                 objective: TuningObjective = "comfort", h: float = 1e-5) -> None:
         self.p, self.scale, self.h, self.tyre_limit, self.kind = problem, scale, h, tyre_limit, objective
         self._key: bytes | None = None
 
@@ -211,7 +212,7 @@ class _Cached:
 
 
 def _slsqp(problem: TuningProblem, u0: np.ndarray, *, tyre_limit: float | None,
-           objective: Literal["comfort", "tyre"] = "comfort") -> tuple[np.ndarray, Any]:
+           objective: TuningObjective = "comfort") -> tuple[np.ndarray, Any]:
     e0 = problem.evaluate(problem.from_unit(u0[None]))
     s0 = float(e0.objective[0] if objective == "comfort" else e0.tyre[0]) or 1.0
     c = _Cached(problem, s0, tyre_limit, objective)

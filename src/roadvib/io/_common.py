@@ -10,8 +10,9 @@ import numpy as np
 
 from roadvib.errors import InputFileError, ParameterError
 from roadvib.profile import Profile
-from roadvib.road.plausibility import check_magnitudes, check_roughness
 from roadvib.profile.quality import handle_gaps
+from roadvib.road.plausibility import check_magnitudes, check_roughness
+from roadvib.vocab import OnGaps
 
 __all__ = ["LENGTH_FACTORS", "UNSUPPORTED_LENGTH_UNITS", "build_profile", "check_magnitudes", "length_factor"]
 
@@ -58,7 +59,7 @@ def build_profile(
     metadata: dict[str, Any],
     resample_dx: float | None,
     fill_gaps: float | None,
-    on_gaps: str,
+    on_gaps: OnGaps,
     line_of_row: Callable[[int], int | None] | None = None,
     declared_units: Sequence[str] | None = None,
     grid: tuple[float, float] | None = None,
@@ -140,7 +141,7 @@ def check_distances(x: np.ndarray, *, path: str | Path | None,
 
 def _finish(x: np.ndarray, z: np.ndarray, uniform: bool, *, path: str | Path | None,
             where: str, track_names: Sequence[str], name: str, metadata: dict[str, Any],
-            resample_dx: float | None, fill_gaps: float | None, on_gaps: str) -> Profile:
+            resample_dx: float | None, fill_gaps: float | None, on_gaps: OnGaps) -> Profile:
     try:
         x, z = handle_gaps(x, z, tuple(track_names), fill_gaps=fill_gaps, on_gaps=on_gaps,
                            where=where)

@@ -32,6 +32,7 @@ from roadvib.io._common import build_profile
 from roadvib.io.atomic import write_atomic
 from roadvib.profile import Profile
 from roadvib.profile.quality import DataWarning
+from roadvib.vocab import OnGaps
 
 __all__ = ["read_crg", "track_offsets", "write_crg"]
 
@@ -91,7 +92,7 @@ def read_crg(
     apply_mods: bool = False,
     resample_dx: float | None = None,
     fill_gaps: float | None = None,
-    on_gaps: str = "error",
+    on_gaps: OnGaps = "error",
     check_plausibility: bool = True,
     name: str | None = None,
 ) -> Profile:

@@ -40,6 +40,7 @@ from roadvib.io._common import (
 from roadvib.io.atomic import write_atomic
 from roadvib.io.csv_text import safe_cell
 from roadvib.profile import Profile
+from roadvib.vocab import OnGaps
 
 __all__ = ["read_delimited", "sniff_delimited", "write_delimited"]
 
@@ -397,7 +398,7 @@ def read_delimited(
     start: float = 0.0,
     resample_dx: float | None = None,
     fill_gaps: float | None = None,
-    on_gaps: str = "error",
+    on_gaps: OnGaps = "error",
     check_plausibility: bool = True,
     missing_values: Sequence[float] = (-9999.0,),
     name: str | None = None,

@@ -45,6 +45,7 @@ from roadvib.io._common import build_profile, length_factor, write_columns
 from roadvib.io.atomic import write_atomic
 from roadvib.limits import check_allocation
 from roadvib.profile import Profile
+from roadvib.vocab import OnGaps
 
 __all__ = ["read_erd", "write_erd"]
 
@@ -236,7 +237,7 @@ def read_erd(
     start: float | None = None,
     resample_dx: float | None = None,
     fill_gaps: float | None = None,
-    on_gaps: str = "error",
+    on_gaps: OnGaps = "error",
     check_plausibility: bool = True,
     name: str | None = None,
 ) -> Profile:

@@ -10,12 +10,13 @@ from __future__ import annotations
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from types import MappingProxyType
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
 from roadvib.errors import ParameterError
 from roadvib.limits import check_allocation
+from roadvib.vocab import ProfileDetrend, ResampleMethod
 
 __all__ = ["Event", "Profile"]
 
@@ -315,7 +316,7 @@ class Profile:
         ev = tuple(e for e in self.events if x[i0] - tol <= e.chainage_m <= x[i1 - 1] + tol)
         return self._with(self.elevation[:, i0:i1], start=float(x[i0]), gps=gps, events=ev)
 
-    def resample(self, dx: float, *, method: Literal["linear", "average"] = "linear") -> Profile:
+    def resample(self, dx: float, *, method: ResampleMethod = "linear") -> Profile:
         """Resample onto a uniform grid of spacing ``dx`` (m) from the same start.
 
         ``"linear"`` interpolates between neighbouring samples. ``"average"`` (only for
@@ -347,7 +348,7 @@ class Profile:
         z = np.vstack([np.interp(xi, x, row) for row in self.elevation])
         return self._with(z, dx=float(dx), gps=None)
 
-    def detrend(self, kind: Literal["mean", "linear"] = "linear") -> Profile:
+    def detrend(self, kind: ProfileDetrend = "linear") -> Profile:
         """Remove the mean (``"mean"``) or the least-squares line (``"linear"``: offset and
         grade) from every track."""
         from scipy.signal import detrend as _detrend

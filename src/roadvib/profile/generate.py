@@ -37,7 +37,7 @@ References
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
@@ -45,6 +45,7 @@ from roadvib.errors import ParameterError
 from roadvib.limits import check_allocation
 from roadvib.profile import Profile
 from roadvib.standards.iso_8608 import N0, W_CLASSIFICATION, gd_n0_of_class
+from roadvib.vocab import BumpShape
 
 __all__ = [
     "add_bump",
@@ -317,7 +318,7 @@ def add_bump(
     chainage: float,
     height: float,
     length: float,
-    shape: Literal["cosine", "box"] = "cosine",
+    shape: BumpShape = "cosine",
     track: str | int | None = None,
 ) -> Profile:
     """Add an isolated bump (``height > 0``) or pothole/dip (``height < 0``).

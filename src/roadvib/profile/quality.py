@@ -26,6 +26,7 @@ import numpy as np
 
 from roadvib.errors import ParameterError
 from roadvib.profile import Profile
+from roadvib.vocab import OnGaps
 
 __all__ = [
     "DataWarning",
@@ -200,7 +201,7 @@ def handle_gaps(
     track_names: tuple[str, ...] | list[str],
     *,
     fill_gaps: float | None,
-    on_gaps: str = "error",
+    on_gaps: OnGaps = "error",
     where: str = "",
 ) -> tuple[np.ndarray, np.ndarray]:
     """Apply the gap policy of the readers to samples on any increasing grid.

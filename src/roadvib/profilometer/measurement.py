@@ -36,12 +36,12 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Literal
 
 import numpy as np
 
 from roadvib.errors import ParameterError
 from roadvib.profile import Profile
+from roadvib.vocab import ZeroSearch
 
 __all__ = ["ChordDevice", "chord_readings", "measure", "parse_chord"]
 
@@ -233,7 +233,7 @@ class ChordDevice:
         min_wavelength: float,
         max_wavelength: float = math.inf,
         *,
-        method: Literal["auto", "analytic", "numeric"] = "auto",
+        method: ZeroSearch = "auto",
     ) -> np.ndarray:
         """Wavelengths (m, decreasing) in ``[min_wavelength, max_wavelength]`` where ``H = 0``.
 

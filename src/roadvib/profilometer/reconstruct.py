@@ -57,7 +57,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 import scipy.fft as sfft
@@ -68,6 +68,7 @@ from roadvib.profile import Profile
 from roadvib.profilometer.measurement import ChordDevice
 from roadvib.results import concise_repr, table_frame
 from roadvib.standards.iso_8608 import CLASS_GD_N0, N0
+from roadvib.vocab import ReconstructResample, Regularisation
 
 __all__ = [
     "Band",
@@ -153,7 +154,7 @@ class InverseFilter:
     dx: float
     band: Band
     noise: float
-    method: str
+    method: Regularisation
     reference_gd_n0: float
     waviness: float
     epsilon: float | None
@@ -172,7 +173,7 @@ class InverseFilter:
         *,
         band: Band | None = None,
         noise: float = 1e-5,
-        method: Literal["wiener", "tikhonov"] = "wiener",
+        method: Regularisation = "wiener",
         reference_gd_n0: float = CLASS_GD_N0["A"],
         waviness: float = 2.0,
         epsilon: float | None = None,
@@ -469,12 +470,12 @@ def reconstruct(
     min_wavelength: float = 0.2,
     max_wavelength: float = 100.0,
     noise: float = 1e-5,
-    method: Literal["wiener", "tikhonov"] = "wiener",
+    method: Regularisation = "wiener",
     reference_gd_n0: float = CLASS_GD_N0["A"],
     waviness: float = 2.0,
     epsilon: float | None = None,
     resample: float | None = None,
-    resample_method: Literal["anti-alias", "average"] = "anti-alias",
+    resample_method: ReconstructResample = "anti-alias",
     chunk: int | None = None,
 ) -> Reconstruction:
     """Recover the road elevation from chord readings.

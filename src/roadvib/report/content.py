@@ -149,11 +149,10 @@ def _verdict(result: AnalysisResult) -> str:
                  f"road); its {result.locate.window_m:g} m windows every {result.locate.step_m:g} m, which the "
                  f"criterion judges, range {lo:.3f}–{hi:.3f} m/s²; against the criterion "
                  f"{target_text(result.plan.target)}: {n} section{'s' if n != 1 else ''} to repair{where}.")
-        if result.plan is not None:
-            story += (f" The plan repairs {s['plan_repaired_m']:.0f} m and "
-                      + ("meets it." if s["plan_met"] else f"does not meet it everywhere: {s['plan_note']}"))
+        story += (f" The plan repairs {s['plan_repaired_m']:.0f} m and "
+                  + ("meets it." if s["plan_met"] else f"does not meet it everywhere: {s['plan_note']}"))
     names = {"z": "heave", "ry": "pitch", "rx": "roll"}
-    axes = result.comfort["points"][result.comfort["point"]]["axes"]
+    axes = result.comfort.reference.axes
     ax_names = [names.get(a, a) for a in axes]
     weighted = " and ".join([", ".join(ax_names[:-1]), ax_names[-1]] if len(ax_names) > 1 else ax_names)
     return (
@@ -259,7 +258,7 @@ def build(result: AnalysisResult) -> ReportContent:
     rms_rows = [{"output": f"{o.replace('_', ' ').capitalize()} ({_unit(result.response.units[i])})",
                  "RMS": float(result.response.rms[i, 0])}
                 for i, o in enumerate(result.response.outputs)]
-    harm_rows = [dict(h) for h in result.harmful]
+    harm_rows = [h.to_dict() for h in result.harmful]
     # critical speeds inside the swept speed range only (the range of interest)
     v_lo, v_hi = float(np.min(result.sweep.speeds_m_s)), float(np.max(result.sweep.speeds_m_s))
     crit_rows = [c.to_dict() for c in result.critical if v_lo <= c.speed_m_s <= v_hi]

@@ -2,7 +2,7 @@
 vibration total value and the comfort reaction scale of Annex C.
 
 API (used by ``roadvib response`` for the spectral method and ``roadvib simulate`` for
-the time-domain method; both put :func:`comfort_summary`'s dict under ``"comfort"``):
+the time-domain method; both put :meth:`Comfort.to_dict` under ``"comfort"``):
 
 - :class:`SeatPoint` ``(name, x_m)``: a point on the body ``x_m`` forward of the CG (m).
   :func:`seat_axes` turns it into linear combinations of model outputs per seat axis:
@@ -17,33 +17,19 @@ the time-domain method; both put :func:`comfort_summary`'s dict under ``"comfort
   method from the model's FRF and the temporal road PSD ``S(f)`` (m²/Hz, one-sided).
 - :func:`time_comfort` ``(histories, fs, model, seats=…)``: the same from simulated
   acceleration histories (``{"heave_acceleration": array, "pitch_acceleration": …}``).
-- :func:`comfort_summary` ``(point_axis_aw, method=…)``: the dict from per-point,
-  per-axis weighted RMS values.
+- :func:`comfort_summary` ``(point_axis_aw, method=…)``: the :class:`Comfort` from
+  per-point, per-axis weighted RMS values.
 
-The dict layout (values in m/s², rad/s² for rotational axes)::
-
-    {
-      "standard": "ISO 2631-1:1997",
-      "method": "spectral" | "time",
-      "point": "cg",                       # the reference point (first seat)
-      "a_w_m_s2": 0.42,                    # Wk-weighted vertical RMS at that point
-      "class": "a little uncomfortable",   # Annex C label of a_v (see comfort_class)
-      "classes": ["a little uncomfortable"],   # every overlapping band containing a_v
-      "vibration_total_value_m_s2": 0.43,  # sqrt(Σ k² a_wj²) over the axes of that point
-      "points": {
-        "cg": {"x_m": 0.0, "a_w_m_s2": …, "class": …, "classes": […],
-               "vibration_total_value_m_s2": …,
-               "axes": {"z": {"weighting": "Wk", "k": 1.0, "a_w": …},
-                        "ry": {"weighting": "We", "k": 0.4, "a_w": …}}},
-        …
-      }
-    }
+All three return a :class:`Comfort`: one :class:`SeatComfort` per seat point (the weighted
+RMS of each seat axis, the vertical ``a_w``, the vibration total value ``a_v`` and its
+Annex C class) and the values of the reference point (the first seat) at the top level;
+:meth:`Comfort.to_dict` gives the JSON layout.
 
 ``a_w_m_s2`` is the vertical axis alone (Wk, the paper's body-heave comfort);
 ``vibration_total_value_m_s2`` (``a_v``) combines every axis of the point with the comfort
 factors of ISO 2631-1 8.2.3 (z Wk ×1, pitch ry We ×0.40 m/rad, roll rx We ×0.63 m/rad, from
-:func:`roadvib.standards.iso_2631_1.axis_weight`), and ``class`` (Annex C, which is stated
-for the overall vibration total value) is the label of ``a_v``. For a quarter car
+:func:`roadvib.standards.iso_2631_1.axis_weight`), and ``comfort_class`` (``"class"`` in the
+dict; Annex C, which is stated for the overall vibration total value) is the label of ``a_v``. For a quarter car
 ``a_v = a_w``. This ``a_v`` is the one comfort value of roadvib: the per-segment and
 per-window values of :mod:`roadvib.decisions.condition` and :mod:`roadvib.decisions.locate` are the same
 quantity computed along the road.
@@ -58,11 +44,12 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
 from roadvib.errors import ParameterError
+from roadvib.results import concise_repr, records_frame
 from roadvib.standards.iso_2631_1 import (
     AXIS_WEIGHTING,
     COMFORT_K_FACTORS,
@@ -76,9 +63,12 @@ from roadvib.standards.iso_2631_1 import (
     weighting_response,
 )
 from roadvib.vehicle.base import VehicleModel
+from roadvib.vocab import ComfortMethod, WeightingMethod, WeightingName
 
 __all__ = [
     "DEFAULT_SEATS",
+    "Comfort",
+    "SeatComfort",
     "SeatPoint",
     "comfort_summary",
     "seat_axes",
@@ -133,6 +123,176 @@ DEFAULT_SEATS: tuple[SeatPoint, ...] = (SeatPoint("cg", 0.0),)
 """The body centre (the paper's body-heave acceleration)."""
 
 
+@dataclass(frozen=True, eq=False)
+class SeatComfort:
+    """ISO 2631-1 comfort at one seat point.
+
+    Attributes
+    ----------
+    name
+        The seat point's label.
+    x_m
+        Its position, m forward of the body CG (None when not given).
+    axes
+        The seat axes evaluated (``x y z rx ry rz``).
+    a_w
+        Frequency-weighted RMS of each axis, ``(len(axes),)``: m/s² (translational),
+        rad/s² (rotational), weighted as :attr:`weightings`.
+    a_w_m_s2
+        The vertical axis ``z`` alone (Wk), m/s² (``a_v`` when there is no ``z`` axis).
+    vibration_total_value_m_s2
+        ``a_v = sqrt(Σ k_j² a_wj²)`` over the axes, m/s².
+    comfort_class
+        Annex C label of ``a_v`` (:func:`~roadvib.standards.iso_2631_1.comfort_class`).
+    classes
+        Every overlapping Annex C band containing ``a_v``.
+    """
+
+    name: str
+    x_m: float | None
+    axes: tuple[str, ...]
+    a_w: tuple[float, ...]
+    a_w_m_s2: float
+    vibration_total_value_m_s2: float
+    comfort_class: str
+    classes: tuple[str, ...]
+
+    @property
+    def weightings(self) -> tuple[str, ...]:
+        """Weighting of each axis (``Wk``, ``Wd``, ``We``)."""
+        return tuple(AXIS_WEIGHTING[a] for a in self.axes)
+
+    @property
+    def k_factors(self) -> tuple[float, ...]:
+        """Comfort multiplying factor of each axis (ISO 2631-1 8.2.3; m/rad for rotations)."""
+        return tuple(COMFORT_K_FACTORS[a] for a in self.axes)
+
+    def a_w_of(self, axis: str) -> float:
+        """Weighted RMS of one axis, m/s² (rad/s²)."""
+        try:
+            return self.a_w[self.axes.index(axis)]
+        except ValueError:
+            raise ParameterError("axis", f"seat {self.name!r} has no axis {axis!r}; have {', '.join(self.axes)}") from None
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict: ``x_m``, ``a_w_m_s2``, ``class``, ``classes``,
+        ``vibration_total_value_m_s2`` and ``axes`` ``{axis: {weighting, k, a_w}}``."""
+        return {
+            "x_m": self.x_m,
+            "a_w_m_s2": self.a_w_m_s2,
+            "class": self.comfort_class,
+            "classes": list(self.classes),
+            "vibration_total_value_m_s2": self.vibration_total_value_m_s2,
+            "axes": {a: {"weighting": w, "k": k, "a_w": v}
+                     for a, w, k, v in zip(self.axes, self.weightings, self.k_factors, self.a_w, strict=True)},
+        }
+
+    def _rows(self) -> list[dict[str, Any]]:
+        return [{"point": self.name, "x_m": self.x_m, "axis": a, "weighting": w, "k": k, "a_w": v}
+                for a, w, k, v in zip(self.axes, self.weightings, self.k_factors, self.a_w, strict=True)]
+
+    def to_frame(self) -> Any:
+        """:class:`pandas.DataFrame`, one row per axis: ``point, x_m, axis, weighting, k, a_w``."""
+        return records_frame(self._rows())
+
+    __repr__ = concise_repr
+
+
+@dataclass(frozen=True, eq=False)
+class Comfort:
+    """ISO 2631-1 comfort at one or more seat points (:func:`spectral_comfort`,
+    :func:`time_comfort`, :func:`comfort_summary`).
+
+    Attributes
+    ----------
+    method
+        ``"spectral"`` (from the response PSD) or ``"time"`` (from simulated histories).
+    points
+        One :class:`SeatComfort` per seat point.
+    point
+        Name of the reference point, whose values :attr:`a_w_m_s2`,
+        :attr:`vibration_total_value_m_s2`, :attr:`comfort_class` and :attr:`classes` give.
+    standard
+        ``"ISO 2631-1:1997"``.
+    """
+
+    method: ComfortMethod
+    points: tuple[SeatComfort, ...]
+    point: str
+    standard: str = STANDARD
+
+    @property
+    def reference(self) -> SeatComfort:
+        """The reference point's values."""
+        return self.at(self.point)
+
+    def at(self, name: str) -> SeatComfort:
+        """The values at one seat point."""
+        for p in self.points:
+            if p.name == name:
+                return p
+        raise ParameterError("point", f"no seat point {name!r}; have {', '.join(p.name for p in self.points)}")
+
+    @property
+    def a_w_m_s2(self) -> float:
+        """Vertical (Wk) weighted RMS at the reference point, m/s²."""
+        return self.reference.a_w_m_s2
+
+    @property
+    def vibration_total_value_m_s2(self) -> float:
+        """Vibration total value ``a_v`` at the reference point, m/s²."""
+        return self.reference.vibration_total_value_m_s2
+
+    @property
+    def comfort_class(self) -> str:
+        """Annex C label of ``a_v`` at the reference point."""
+        return self.reference.comfort_class
+
+    @property
+    def classes(self) -> tuple[str, ...]:
+        """Every Annex C band containing ``a_v`` at the reference point."""
+        return self.reference.classes
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict (values in m/s², rad/s² for rotational axes)::
+
+            {
+              "standard": "ISO 2631-1:1997",
+              "method": "spectral" | "time",
+              "point": "cg",                       # the reference point (first seat)
+              "a_w_m_s2": 0.42,                    # Wk-weighted vertical RMS at that point
+              "class": "a little uncomfortable",   # Annex C label of a_v (see comfort_class)
+              "classes": ["a little uncomfortable"],   # every overlapping band containing a_v
+              "vibration_total_value_m_s2": 0.43,  # sqrt(Σ k² a_wj²) over the axes of that point
+              "points": {
+                "cg": {"x_m": 0.0, "a_w_m_s2": …, "class": …, "classes": […],
+                       "vibration_total_value_m_s2": …,
+                       "axes": {"z": {"weighting": "Wk", "k": 1.0, "a_w": …},
+                                "ry": {"weighting": "We", "k": 0.4, "a_w": …}}},
+                …
+              }
+            }
+        """
+        top = self.reference
+        return {
+            "standard": self.standard,
+            "method": self.method,
+            "point": self.point,
+            "a_w_m_s2": top.a_w_m_s2,
+            "class": top.comfort_class,
+            "classes": list(top.classes),
+            "vibration_total_value_m_s2": top.vibration_total_value_m_s2,
+            "points": {p.name: p.to_dict() for p in self.points},
+        }
+
+    def to_frame(self) -> Any:
+        """:class:`pandas.DataFrame`, one row per seat point and axis (see
+        :meth:`SeatComfort.to_frame`)."""
+        return records_frame([row for p in self.points for row in p._rows()])
+
+    __repr__ = concise_repr
+
+
 def seat_axes(model: VehicleModel, seat: SeatPoint) -> dict[str, dict[str, float]]:
     """Seat axes of ``seat`` as linear combinations of ``model`` outputs.
 
@@ -176,7 +336,7 @@ def seat_outputs(model: VehicleModel, seats: Sequence[SeatPoint]) -> list[str]:
     return need
 
 
-def weighted_rms_from_psd(frequency_hz: np.ndarray, psd: np.ndarray, weighting: str = "Wk") -> float:
+def weighted_rms_from_psd(frequency_hz: np.ndarray, psd: np.ndarray, weighting: WeightingName = "Wk") -> float:
     """Frequency-weighted RMS from a one-sided PSD.
 
     Parameters
@@ -201,7 +361,7 @@ def weighted_rms_from_psd(frequency_hz: np.ndarray, psd: np.ndarray, weighting: 
     return float(np.sqrt(max(float(np.trapezoid(w2 * g, f)), 0.0)))
 
 
-def weighting_sos(weighting: str, fs: float) -> np.ndarray:
+def weighting_sos(weighting: WeightingName, fs: float) -> np.ndarray:
     """Digital weighting filter as second-order sections at sampling rate ``fs`` (Hz).
 
     Each analog section is mapped by the bilinear transform after prewarping its own
@@ -231,7 +391,7 @@ def weighting_sos(weighting: str, fs: float) -> np.ndarray:
 
 
 def weight_time_history(
-    signal: np.ndarray, fs: float, weighting: str = "Wk", *, method: Literal["fft", "filter"] = "fft"
+    signal: np.ndarray, fs: float, weighting: WeightingName = "Wk", *, method: WeightingMethod = "fft"
 ) -> np.ndarray:
     """Apply an ISO 2631-1 weighting to a time history sampled at ``fs`` (Hz).
 
@@ -256,7 +416,7 @@ def weight_time_history(
 
 
 def weighted_rms_from_time(
-    signal: np.ndarray, fs: float, weighting: str = "Wk", *, method: Literal["fft", "filter"] = "fft"
+    signal: np.ndarray, fs: float, weighting: WeightingName = "Wk", *, method: WeightingMethod = "fft"
 ) -> float:
     """Frequency-weighted RMS of a time history, m/s² (see :func:`weight_time_history`)."""
     y = weight_time_history(signal, fs, weighting, method=method)
@@ -266,18 +426,18 @@ def weighted_rms_from_time(
 def comfort_summary(
     point_axis_aw: Mapping[str, Mapping[str, float]],
     *,
-    method: Literal["spectral", "time"],
+    method: ComfortMethod,
     x_m: Mapping[str, float] | None = None,
     reference_point: str | None = None,
-) -> dict[str, Any]:
-    """The comfort dict (layout in the module docstring) from weighted RMS values.
+) -> Comfort:
+    """The :class:`Comfort` from weighted RMS values.
 
     Parameters
     ----------
     point_axis_aw
         ``{point: {axis: a_w}}`` with axes ``x y z rx ry rz`` (m/s², rad/s²).
     method
-        ``"spectral"`` or ``"time"`` (recorded in the dict).
+        ``"spectral"`` or ``"time"`` (recorded).
     x_m
         Seat position of each point, m forward of the CG (recorded).
     reference_point
@@ -288,31 +448,20 @@ def comfort_summary(
     ref = reference_point or next(iter(point_axis_aw))
     if ref not in point_axis_aw:
         raise ParameterError("reference_point", f"{ref!r} is not one of {', '.join(point_axis_aw)}")
-    points: dict[str, Any] = {}
+    points = []
     for name, axes in point_axis_aw.items():
-        axes_d = {a: {"weighting": AXIS_WEIGHTING[a], "k": COMFORT_K_FACTORS[a], "a_w": float(v)}
-                  for a, v in axes.items()}
-        vertical = float(axes["z"]) if "z" in axes else vibration_total_value(axes)
         total = vibration_total_value(axes)
-        points[name] = {
-            "x_m": None if x_m is None else x_m.get(name),
-            "a_w_m_s2": vertical,
-            "class": comfort_class(total),
-            "classes": comfort_classes(total),
-            "vibration_total_value_m_s2": total,
-            "axes": axes_d,
-        }
-    top = points[ref]
-    return {
-        "standard": STANDARD,
-        "method": method,
-        "point": ref,
-        "a_w_m_s2": top["a_w_m_s2"],
-        "class": top["class"],
-        "classes": top["classes"],
-        "vibration_total_value_m_s2": top["vibration_total_value_m_s2"],
-        "points": points,
-    }
+        points.append(SeatComfort(
+            name=name,
+            x_m=None if x_m is None else x_m.get(name),
+            axes=tuple(axes),
+            a_w=tuple(float(v) for v in axes.values()),
+            a_w_m_s2=float(axes["z"]) if "z" in axes else total,
+            vibration_total_value_m_s2=total,
+            comfort_class=comfort_class(total),
+            classes=tuple(comfort_classes(total)),
+        ))
+    return Comfort(method=method, points=tuple(points), point=ref)
 
 
 def spectral_comfort(
@@ -322,7 +471,7 @@ def spectral_comfort(
     temporal_psd: np.ndarray,
     *,
     seats: Sequence[SeatPoint] = DEFAULT_SEATS,
-) -> dict[str, Any]:
+) -> Comfort:
     """Comfort by the spectral method for one speed.
 
     Parameters
@@ -383,8 +532,8 @@ def time_comfort(
     model: VehicleModel,
     *,
     seats: Sequence[SeatPoint] = DEFAULT_SEATS,
-    method: Literal["fft", "filter"] = "fft",
-) -> dict[str, Any]:
+    method: WeightingMethod = "fft",
+) -> Comfort:
     """Comfort from simulated acceleration histories sampled at ``fs`` (Hz).
 
     ``histories`` must hold every output of :func:`seat_outputs` (m/s², rad/s²); cut the

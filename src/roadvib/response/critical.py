@@ -22,7 +22,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
@@ -31,10 +31,13 @@ from roadvib.response.spectral import Response, octave_band_edges
 from roadvib.results import concise_repr, records_frame
 from roadvib.vehicle.base import VehicleModel
 from roadvib.vehicle.library import load_vehicle
+from roadvib.vocab import WheelbaseFilter
 
 __all__ = [
     "BandContributions",
     "CriticalSpeed",
+    "HarmfulWavelength",
+    "WavelengthBand",
     "critical_speeds",
     "dominant_wavelength",
     "harmful_wavelengths",
@@ -54,7 +57,60 @@ def wheelbase_m(model: VehicleModel) -> float | None:
     return float(x.max() - x.min())
 
 
-def harmful_wavelengths(vehicle: str | VehicleModel | None, speed_m_s: float) -> list[dict[str, Any]]:
+@dataclass(frozen=True)
+class HarmfulWavelength:
+    """The road wavelength that excites one mode at one speed, ``λ = V / f``.
+
+    Attributes
+    ----------
+    mode
+        Mode label; ``index`` is its 1-based position in the model's modes.
+    frequency_hz
+        Undamped natural frequency ``|λ|/2π``, Hz (near which base-excited responses peak).
+    damped_hz
+        Damped natural frequency, Hz.
+    damping_ratio
+        Modal damping ratio, -.
+    speed_m_s
+        The speed, m/s.
+    wavelength_m
+        ``V / frequency_hz``, m.
+    """
+
+    mode: str
+    index: int
+    frequency_hz: float
+    damped_hz: float
+    damping_ratio: float
+    speed_m_s: float
+    wavelength_m: float
+
+    @property
+    def spatial_frequency_cycles_per_m(self) -> float:
+        """``frequency_hz / V``, cycles/m."""
+        return self.frequency_hz / self.speed_m_s
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dictionary: ``mode``, ``index``, ``frequency_hz``, ``damped_hz``,
+        ``damping_ratio``, ``wavelength_m``, ``spatial_frequency_cycles_per_m``."""
+        return {
+            "mode": self.mode,
+            "index": self.index,
+            "frequency_hz": self.frequency_hz,
+            "damped_hz": self.damped_hz,
+            "damping_ratio": self.damping_ratio,
+            "wavelength_m": self.wavelength_m,
+            "spatial_frequency_cycles_per_m": self.spatial_frequency_cycles_per_m,
+        }
+
+    __repr__ = concise_repr
+
+    def to_frame(self) -> Any:
+        """One-row :class:`pandas.DataFrame` of :meth:`to_dict`."""
+        return records_frame([self.to_dict()])
+
+
+def harmful_wavelengths(vehicle: str | VehicleModel | None, speed_m_s: float) -> list[HarmfulWavelength]:
     """Road wavelength that excites each mode at a speed, ``λ = V / f``.
 
     Parameters
@@ -66,29 +122,16 @@ def harmful_wavelengths(vehicle: str | VehicleModel | None, speed_m_s: float) ->
 
     Returns
     -------
-    list of dict
-        Per mode: ``mode`` (label), ``index`` (1-based), ``frequency_hz`` (the undamped
-        natural frequency ``|λ|/2π``, near which base-excited responses peak),
-        ``damped_hz``, ``damping_ratio``, ``wavelength_m`` and ``spatial_frequency_cycles_per_m``.
+    list of HarmfulWavelength
+        One per mode with a positive frequency, in the model's mode order.
     """
     v = float(speed_m_s)
     if not np.isfinite(v) or v <= 0:
         raise ParameterError("speed", f"must be > 0 m/s, got {speed_m_s!r}")
     model = load_vehicle(vehicle)
-    out = []
-    for i, m in enumerate(model.modes()):
-        if m.undamped_hz <= 0:
-            continue
-        out.append({
-            "mode": m.label,
-            "index": i + 1,
-            "frequency_hz": m.undamped_hz,
-            "damped_hz": m.damped_hz,
-            "damping_ratio": m.damping_ratio,
-            "wavelength_m": v / m.undamped_hz,
-            "spatial_frequency_cycles_per_m": m.undamped_hz / v,
-        })
-    return out
+    return [HarmfulWavelength(m.label, i + 1, m.undamped_hz, m.damped_hz, m.damping_ratio, v,
+                              v / m.undamped_hz)
+            for i, m in enumerate(model.modes()) if m.undamped_hz > 0]
 
 
 @dataclass(frozen=True)
@@ -114,7 +157,7 @@ class CriticalSpeed:
     mode: str
     mode_index: int
     frequency_hz: float
-    filter: Literal["bounce", "pitch"]
+    filter: WheelbaseFilter
     order: float
     speed_m_s: float
     wavelength_m: float
@@ -173,7 +216,7 @@ def critical_speeds(
     out: list[CriticalSpeed] = []
     for i, m in enumerate(model.modes()):
         f = m.undamped_hz
-        cands: list[tuple[Literal["bounce", "pitch"], float]] = [("bounce", float(k)) for k in range(1, max_order + 1)]
+        cands: list[tuple[WheelbaseFilter, float]] = [("bounce", float(k)) for k in range(1, max_order + 1)]
         cands += [("pitch", k + 0.5) for k in range(max_order + 1)]
         for filt, order in cands:
             v = L * f / order
@@ -181,6 +224,41 @@ def critical_speeds(
                 out.append(CriticalSpeed(m.label, i + 1, f, filt, order, v, L / order))
     out.sort(key=lambda c: (c.mode_index, -c.speed_m_s))
     return out
+
+
+@dataclass(frozen=True)
+class WavelengthBand:
+    """One road wavelength band's contribution to an output's mean square
+    (:meth:`BandContributions.ranked`).
+
+    Attributes
+    ----------
+    wavelength_min_m, wavelength_max_m
+        Band edges as road wavelengths, m.
+    centre_m
+        Geometric band centre, m.
+    mean_square
+        The output's mean square in the band, in the output's unit².
+    fraction
+        Share of the band in the output's band-limited mean square, -.
+    """
+
+    wavelength_min_m: float
+    wavelength_max_m: float
+    centre_m: float
+    mean_square: float
+    fraction: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dictionary of the fields."""
+        return {"wavelength_min_m": self.wavelength_min_m, "wavelength_max_m": self.wavelength_max_m,
+                "centre_m": self.centre_m, "mean_square": self.mean_square, "fraction": self.fraction}
+
+    __repr__ = concise_repr
+
+    def to_frame(self) -> Any:
+        """One-row :class:`pandas.DataFrame` of :meth:`to_dict`."""
+        return records_frame([self.to_dict()])
 
 
 @dataclass(frozen=True, eq=False)
@@ -213,19 +291,20 @@ class BandContributions:
         tot = self.mean_square.sum(axis=-1, keepdims=True)
         return np.divide(self.mean_square, tot, out=np.zeros_like(self.mean_square), where=tot > 0)
 
-    def ranked(self, output: str, top: int | None = None) -> list[dict[str, Any]]:
-        """Bands of one output, largest contribution first: ``wavelength_min_m``,
-        ``wavelength_max_m``, ``centre_m``, ``mean_square``, ``fraction``."""
+    def ranked(self, output: str, top: int | None = None) -> list[WavelengthBand]:
+        """Bands of one output with a nonzero share, largest contribution first (at most
+        ``top``)."""
         i = self.outputs.index(output)
         order = np.argsort(-self.mean_square[i])
+        frac = self.fraction
         rows = [
-            {
-                "wavelength_min_m": float(self.edges_m[b + 1]),
-                "wavelength_max_m": float(self.edges_m[b]),
-                "centre_m": float(self.centres_m[b]),
-                "mean_square": float(self.mean_square[i, b]),
-                "fraction": float(self.fraction[i, b]),
-            }
+            WavelengthBand(
+                wavelength_min_m=float(self.edges_m[b + 1]),
+                wavelength_max_m=float(self.edges_m[b]),
+                centre_m=float(self.centres_m[b]),
+                mean_square=float(self.mean_square[i, b]),
+                fraction=float(frac[i, b]),
+            )
             for b in order
             if self.mean_square[i, b] > 0
         ]

@@ -24,8 +24,8 @@ end, so every input reads measured road; the state starts riding on the road
 the quasi-static velocity of the road's start rate over 0.1 s, ``K q̇0 = Ku u̇0``), so a car does not
 start at rest on a sloping road (a jolt that added 17 % / 50 % to the heave RMS at 80 / 120
 km/h on the 544 m Sorel profile). What remains of a start transient is the dynamic part
-of the response, not the static one; :meth:`TimeResponse.rms` takes ``skip_s`` / ``skip_m``
-to leave out more.
+of the response, not the static one; :meth:`TimeResponse.skip` (``skip_s`` / ``skip_m``)
+leaves out more before :attr:`TimeResponse.rms`.
 An offset that is not a multiple of ``dx`` reads the road by linear interpolation.
 
 The stepping loop is compiled with numba (see ``benchmarks/timesim.py`` for its speed).
@@ -33,8 +33,10 @@ The stepping loop is compiled with numba (see ``benchmarks/timesim.py`` for its 
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import dataclasses
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -115,17 +117,29 @@ class TimeResponse:
             raise AnalysisError(f"skipping {t0:g} s leaves fewer than 2 samples of {self.time_s[-1]:g} s")
         return mask
 
-    def rms(self, *, skip_s: float = 0.0, skip_m: float = 0.0) -> dict[str, float]:
-        """Root mean square of each output, skipping the first ``skip_s`` seconds or
-        ``skip_m`` metres (whichever is longer) of initial transient. Units as ``units``."""
+    def skip(self, *, skip_s: float = 0.0, skip_m: float = 0.0) -> TimeResponse:
+        """The response without its first ``skip_s`` seconds or ``skip_m`` metres
+        (whichever is longer) of initial transient (times and chainages kept as they were)."""
         m = self._mask(skip_s, skip_m)
-        v = self.values[:, m]
-        return {o: float(np.sqrt(np.mean(v[i] ** 2))) for i, o in enumerate(self.outputs)}
+        return dataclasses.replace(self, time_s=self.time_s[m], distance_m=self.distance_m[m],
+                                   values=self.values[:, m], metadata=dict(self.metadata))
 
-    def histories(self, *, skip_s: float = 0.0, skip_m: float = 0.0) -> dict[str, np.ndarray]:
-        """``{output: history}`` after the skipped transient."""
-        m = self._mask(skip_s, skip_m)
-        return {o: self.values[i, m] for i, o in enumerate(self.outputs)}
+    @property
+    def rms(self) -> np.ndarray:
+        """Root mean square of each output over the record, ``(o,)``, in :attr:`units`
+        (like :attr:`roadvib.response.spectral.Response.rms`, which is ``(o, V)``); leave
+        out an initial transient with :meth:`skip` first."""
+        return np.array([np.sqrt(np.mean(self.values[i] ** 2)) for i in range(len(self.outputs))])
+
+    def rms_of(self, output: str) -> float:
+        """RMS of one output over the record, in its unit."""
+        return float(np.sqrt(np.mean(self[output] ** 2)))
+
+    @property
+    def histories(self) -> Mapping[str, np.ndarray]:
+        """Read-only ``{output: history}`` view of :attr:`values` (what
+        :func:`roadvib.response.comfort.time_comfort` takes)."""
+        return MappingProxyType({o: self.values[i] for i, o in enumerate(self.outputs)})
 
     def to_dict(self, *, histories: bool = False, skip_s: float = 0.0, skip_m: float = 0.0) -> dict[str, Any]:
         """JSON-ready dict: speed, vehicle, step, ``rms`` and ``units`` per output, and the
@@ -140,7 +154,7 @@ class TimeResponse:
             "end_m": float(self.distance_m[-1]),
             "skip_s": max(skip_s, skip_m / self.speed_m_s),
             "start": START_NOTE,
-            "rms": self.rms(skip_s=skip_s, skip_m=skip_m),
+            "rms": dict(zip(self.outputs, self.skip(skip_s=skip_s, skip_m=skip_m).rms.tolist(), strict=True)),
             "units": dict(zip(self.outputs, self.units, strict=True)),
         }
         if self.metadata.get("note"):

@@ -40,7 +40,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
@@ -49,9 +49,9 @@ from roadvib.profile import Profile
 from roadvib.results import concise_repr
 from roadvib.standards import iso_8608
 from roadvib.vehicle.base import VehicleModel
+from roadvib.vocab import COHERENCE_MODELS, CoherenceModel, Interpolation
 
 __all__ = [
-    "COHERENCE_MODELS",
     "DEFAULT_BAND",
     "RoadSpectrum",
     "TrackInputs",
@@ -64,8 +64,6 @@ __all__ = [
 DEFAULT_BAND: tuple[float, float] = (0.01, 10.0)
 """Default spatial band, cycles/m (wavelengths 100 m … 0.1 m)."""
 
-CoherenceModel = Literal["isotropic", "identical", "independent", "measured"]
-COHERENCE_MODELS: tuple[str, ...] = ("isotropic", "identical", "independent", "measured")
 """Left/right input models of two-track vehicles (see the module notes)."""
 
 
@@ -123,7 +121,7 @@ class RoadSpectrum:
     n: np.ndarray | None = field(default=None, repr=False)
     gd_table: np.ndarray | None = field(default=None, repr=False)
     n0: float = iso_8608.N0
-    interpolation: Literal["loglog", "linear"] = "loglog"
+    interpolation: Interpolation = "loglog"
 
     @classmethod
     def iso_class(cls, iso_class: str) -> RoadSpectrum:
@@ -144,7 +142,7 @@ class RoadSpectrum:
     @classmethod
     def tabulated(cls, n: Sequence[float] | np.ndarray, gd: Sequence[float] | np.ndarray, *,
                   label: str = "tabulated PSD",
-                  interpolation: Literal["loglog", "linear"] = "loglog") -> RoadSpectrum:
+                  interpolation: Interpolation = "loglog") -> RoadSpectrum:
         """A tabulated PSD (interpolated between points, zero outside them).
 
         Parameters
@@ -399,7 +397,7 @@ def track_inputs(
     coherence
         ``None`` (automatic: ``"measured"`` for a profile with >= 2 tracks, ``"identical"``
         for a one-track profile, ``"isotropic"`` otherwise) or one of
-        :data:`COHERENCE_MODELS`.
+        :data:`roadvib.vocab.COHERENCE_MODELS`.
     track_width_m
         Wheel-path distance for the isotropic model, m (default the vehicle's, see
         :func:`roadvib.road.coherence.track_width_m`).

@@ -49,7 +49,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
@@ -65,6 +65,7 @@ from roadvib.road.spectrum_iso import (
     classify_segments,
     fit_iso8608,
 )
+from roadvib.vocab import Detrend
 
 __all__ = [
     "ISO8608Fit",
@@ -84,7 +85,6 @@ __all__ = [
     "welch_psd",
 ]
 
-Detrend = Literal["linear", "constant"]
 _OVERLAP_CREDIT = 0.9
 RECORD_TAPER = 0.15
 """Fraction of the record tapered by :func:`record_psd` (half at each end)."""

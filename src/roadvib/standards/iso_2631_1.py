@@ -33,17 +33,16 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 
 from roadvib.errors import ParameterError
+from roadvib.vocab import WeightingName
 
 __all__ = [
     "COMFORT_K_FACTORS",
     "COMFORT_SCALE",
     "WEIGHTINGS",
-    "WeightingName",
     "WeightingParams",
     "analog_sections",
     "axis_weight",
@@ -54,8 +53,6 @@ __all__ = [
     "weighting_magnitude",
     "weighting_response",
 ]
-
-WeightingName = Literal["Wk", "Wd", "We", "Wc", "Wj"]
 
 INF = math.inf
 _SQRT_HALF = 1.0 / math.sqrt(2.0)
@@ -102,7 +99,7 @@ COMFORT_K_FACTORS: dict[str, float] = {"x": 1.0, "y": 1.0, "z": 1.0, "rx": 0.63,
 """Multiplying factors for comfort, seated, seat surface (ISO 2631-1:1997, 8.2.3);
 translational dimensionless, rotational in m/rad."""
 
-AXIS_WEIGHTING: dict[str, str] = {"x": "Wd", "y": "Wd", "z": "Wk", "rx": "We", "ry": "We", "rz": "We"}
+AXIS_WEIGHTING: dict[str, WeightingName] = {"x": "Wd", "y": "Wd", "z": "Wk", "rx": "We", "ry": "We", "rz": "We"}
 """The weighting of each seat-surface axis for comfort (ISO 2631-1:1997, Table 1)."""
 
 COMFORT_SCALE: tuple[tuple[str, float, float], ...] = (
@@ -143,7 +140,7 @@ def analog_sections(p: WeightingParams) -> list[tuple[np.ndarray, np.ndarray]]:
     return secs
 
 
-def weighting_analog_ba(name: str) -> tuple[np.ndarray, np.ndarray]:
+def weighting_analog_ba(name: WeightingName) -> tuple[np.ndarray, np.ndarray]:
     """Analog transfer function of a weighting as polynomials in s (rad/s).
 
     Returns
@@ -158,7 +155,7 @@ def weighting_analog_ba(name: str) -> tuple[np.ndarray, np.ndarray]:
     return b, a
 
 
-def weighting_response(frequency_hz: np.ndarray | float, name: str) -> np.ndarray:
+def weighting_response(frequency_hz: np.ndarray | float, name: WeightingName) -> np.ndarray:
     """Complex response ``W(i 2π f)`` of a weighting on any frequency grid (Hz).
 
     Evaluated section by section (numerically robust from 1 mHz to kHz); ``f = 0`` gives 0.
@@ -172,7 +169,7 @@ def weighting_response(frequency_hz: np.ndarray | float, name: str) -> np.ndarra
     return out
 
 
-def weighting_magnitude(frequency_hz: np.ndarray | float, name: str) -> np.ndarray:
+def weighting_magnitude(frequency_hz: np.ndarray | float, name: WeightingName) -> np.ndarray:
     """``|W(f)|`` of a weighting (dimensionless) on any frequency grid (Hz).
 
     Examples

@@ -3,16 +3,16 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
 from roadvib.errors import ParameterError
 from roadvib.results import concise_repr
+from roadvib.vocab import FRFKind
 
 __all__ = ["FRF", "FRFKind"]
 
-FRFKind = Literal["receptance", "inertance"]
 
 
 @dataclass(frozen=True, eq=False)

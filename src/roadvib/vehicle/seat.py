@@ -35,17 +35,17 @@ References
 
 from __future__ import annotations
 
-from typing import Any, ClassVar, Literal
+from typing import Any, ClassVar
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from roadvib.errors import ParameterError
 from roadvib.vehicle.base import G_ACCEL, OutputSpec, SystemMatrices, VehicleModel
+from roadvib.vocab import OccupantModel
 
 __all__ = ["SeatParams", "SeatedVehicle", "body_point_weights"]
 
-OccupantModel = Literal["wan_schimmels_1995", "rigid"]
 
 
 def body_point_weights(host: VehicleModel, x_m: float, y_m: float = 0.0) -> np.ndarray:
