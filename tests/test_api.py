@@ -105,6 +105,8 @@ def results(analysis: AnalysisResult) -> dict[str, Any]:
         "SegmentClasses": spectrum.classify_segments(r.profile, segment_length=250.0),
         "Mode": r.modes[0], "FRF": r.frf["inertance"], "Response": r.response,
         "BandContributions": r.contributions, "CriticalSpeed": r.critical[0],
+        "Comfort": r.comfort, "SeatComfort": r.comfort.points[0], "HarmfulWavelength": r.harmful[0],
+        "WavelengthBand": r.contributions.ranked(r.contributions.outputs[0])[0],
         "LocateResult": r.locate, "Section": r.locate.sections[0],
         "AlongRoad": locate.response_along(r.profile, 20.0),
         "ComfortAlong": locate.comfort_along(r.profile, 20.0),
@@ -112,7 +114,7 @@ def results(analysis: AnalysisResult) -> dict[str, Any]:
         "TwoTrackSpectrum": tts, "TimeResponse": timesim.simulate(r.vehicle, two.crop(0, 30.0), 20.0),
         "InverseFilter": rec.filter, "Reconstruction": rec,
         "TuningResult": tuned, "DesignMap": tuned.design_map, "Evaluation": tuned.optimum,
-        "ParetoPoint": tuned.pareto[0],
+        "ParetoPoint": tuned.pareto[0], "Sensitivity": tuned.sensitivity,
         "BatchReport": BatchReport(n_files=3, n_done=2, n_failed=1, seconds=1.5,
                                    errors=[{"file": "a.csv", "route": "r", "stage": "read", "message": "bad"}]),
         "CrossCorrelation": cross_correlate(run_a, run_b),
@@ -138,6 +140,7 @@ def test_every_public_dataclass_is_a_covered_result_or_listed_as_input(results: 
 @pytest.mark.parametrize("name", [
     "AnalysisResult", "IRISegments", "SpatialSpectrum", "TemporalSpectrum", "ISO8608Fit", "Peak",
     "SegmentClasses", "Mode", "FRF", "Response", "BandContributions", "CriticalSpeed",
+    "Comfort", "SeatComfort", "HarmfulWavelength", "WavelengthBand", "Sensitivity",
     "LocateResult", "Section", "AlongRoad", "PlanResult", "RepairEffect", "RoadCondition",
     "TwoTrackSpectrum", "TimeResponse", "InverseFilter", "Reconstruction", "TuningResult",
     "DesignMap", "Evaluation", "ParetoPoint", "BatchReport", "CrossCorrelation",
@@ -157,6 +160,96 @@ def test_result_api(results: dict[str, Any], name: str) -> None:
     assert isinstance(frame, pd.DataFrame) and len(frame.columns) > 0
     if name != "BatchReport" or obj.errors:
         assert len(frame) > 0
+
+
+# Result classes that are still mutable, and why.
+MUTABLE_RESULTS = {
+    "BatchReport": "filled in while run_batch goes (batch/runner.py)",
+}
+
+
+def test_results_are_frozen(results: dict[str, Any]) -> None:
+    for name, obj in results.items():
+        if name in MUTABLE_RESULTS:
+            continue
+        assert dataclasses.is_dataclass(obj) and type(obj).__dataclass_params__.frozen, name
+        first = dataclasses.fields(obj)[0].name
+        with pytest.raises(dataclasses.FrozenInstanceError):
+            setattr(obj, first, getattr(obj, first))
+    assert not set(MUTABLE_RESULTS) - set(results), "stale entries in MUTABLE_RESULTS"
+
+
+# Public functions and methods (outside the CLI) that return a dict or a list of dicts, and
+# why that is not a result. ``to_dict`` methods are the JSON form of a result and are allowed;
+# a dict of result objects (``{track: ISO8608Fit}``) is not a bare dict.
+DICT_RETURNS = {
+    "roadvib.analysis.AnalysisResult.summary": "the summary block of to_dict() (CLI JSON)",
+    "roadvib.batch.config.BatchConfig.canonical": "configuration serialised for hashing",
+    "roadvib.batch.config.ReadOptions.reader_options": "keyword arguments for read_profile",
+    "roadvib.batch.inputs.input_identity": "file identity (size, mtime) recorded for --resume",
+    "roadvib.decisions.tuning.DesignMap.best": "a parameter set {variable: value}, SI (vehicle input)",
+    "roadvib.decisions.tuning_problem.TuningProblem.describe": "JSON form of an input (the problem)",
+    "roadvib.decisions.tuning_problem.read_bounds_toml": "TOML parsing",
+    "roadvib.io.crg.track_offsets": "file header parsing",
+    "roadvib.io.delimited.sniff_delimited": "file format detection",
+    "roadvib.io.figure_file.supported_figure_formats": "{extension: description} of matplotlib",
+    "roadvib.io.toml_file.read_toml": "TOML parsing",
+    "roadvib.plot.paper_figures.paper_figure_data": "plot data, different arrays per paper figure",
+    "roadvib.response.comfort.seat_axes": "a seat definition {axis: {output: coefficient}} "
+                                          "(the form of SeatPoint.combination, an input)",
+    "roadvib.results.column_records": "the helper that builds to_dict() rows",
+    "roadvib.vehicle.library.vehicle_to_dict": "JSON/TOML form of an input (the vehicle)",
+}
+
+
+def _dict_return(annotation: str) -> bool:
+    """Whether a return annotation (a string: the modules use postponed annotations) is a
+    dict or list of dicts other than a mapping of names to one result class."""
+    import re
+
+    text = annotation.replace(" ", "")
+    if re.fullmatch(r"dict\[str,(?!Any\])[A-Z]\w*\]", text):
+        return False  # {name: ResultClass}
+    return bool(re.match(r"(dict|Dict|list\[dict|list\[Dict|Mapping\[str,(Any|dict|float))", text))
+
+
+def _public_callables() -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for info in pkgutil.walk_packages(roadvib.__path__, "roadvib."):
+        if info.name.startswith("roadvib.cli"):
+            continue
+        mod = importlib.import_module(info.name)
+        for name in getattr(mod, "__all__", []):
+            obj = getattr(mod, name, None)
+            if getattr(obj, "__module__", None) != mod.__name__:
+                continue
+            if inspect.isfunction(obj):
+                out[f"{mod.__name__}.{name}"] = obj
+            elif inspect.isclass(obj):
+                for attr, value in vars(obj).items():
+                    if attr.startswith("_") or attr == "to_dict":
+                        continue
+                    if isinstance(value, property):
+                        value = value.fget
+                    elif isinstance(value, classmethod | staticmethod):
+                        value = value.__func__
+                    if inspect.isfunction(value):
+                        out[f"{mod.__name__}.{name}.{attr}"] = value
+    return out
+
+
+def test_no_public_function_returns_a_bare_dict() -> None:
+    assert _dict_return("dict[str, Any]") and _dict_return("list[dict[str, float]]")
+    assert _dict_return("dict[str, dict[str, float]]") and not _dict_return("dict[str, ISO8608Fit]")
+    found = {}
+    for qual, fn in _public_callables().items():
+        ann = inspect.signature(fn).return_annotation
+        text = ann if isinstance(ann, str) else getattr(ann, "__name__", repr(ann))
+        if _dict_return(text):
+            found[qual] = text
+    unknown = sorted(set(found) - set(DICT_RETURNS))
+    assert not unknown, f"return a result class (frozen dataclass with to_dict), not a dict: {unknown}"
+    assert not set(DICT_RETURNS) - set(found), f"stale entries: {sorted(set(DICT_RETURNS) - set(found))}"
 
 
 def test_repr_of_the_main_result_is_short_and_says_what_it_is(analysis: AnalysisResult) -> None:

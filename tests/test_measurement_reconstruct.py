@@ -55,7 +55,7 @@ def test_round_trip_band_errors(dev: ChordDevice) -> None:
     assert e_30_100 < 0.03
     assert e_2_30 < 0.01
     # offset and grade: not observable, reported, and zero in the result
-    assert "not observable" in rec.summary()["unobservable"]
+    assert "not observable" in rec.to_dict()["unobservable"]
     assert abs(np.mean(rec.profile.track(0))) < 5e-3
 
 

@@ -61,7 +61,7 @@ def test_closed_form_optimum_damping_white_velocity():
     ms_closed = s_v / 4 * (c_star / M_BODY + K_SUSP / c_star)
     assert r.optimum.objective[0] ** 2 == pytest.approx(ms_closed, rel=0.01)
     # at an interior optimum the normalised derivative of the criterion vanishes
-    assert abs(r.sensitivity["suspension_damping_n_s_per_m"]["objective"]) < 0.02
+    assert abs(r.sensitivity.of("suspension_damping_n_s_per_m")[0]) < 0.02
 
 
 def test_travel_constraint_active_gives_closed_form_bound():
@@ -131,7 +131,7 @@ def test_sensitivity_matches_finite_difference(half_problem):
     x2 = x.copy()
     x2[0] *= math.exp(h)
     j0, j1 = p.evaluate(np.array([x, x2])).objective
-    assert s[p.variables[0]]["objective"] == pytest.approx((math.log(j1) - math.log(j0)) / h, rel=0.02, abs=1e-3)
+    assert s.of(p.variables[0])[0] == s.objective[0] == pytest.approx((math.log(j1) - math.log(j0)) / h, rel=0.02, abs=1e-3)
 
 
 def test_tuned_vehicle_toml_round_trip(tmp_path, half_problem):

@@ -144,7 +144,7 @@ def tune_cmd(
             t.add_column(col)
         for i, k in enumerate(problem.variables):
             t.add_row(k, f"{problem.start[i]:.5g}", f"{result.values[i]:.5g}",
-                      f"{problem.lower[i]:.4g}-{problem.upper[i]:.4g}", f"{result.sensitivity[k]['objective']:+.3f}")
+                      f"{problem.lower[i]:.4g}-{problem.upper[i]:.4g}", f"{result.sensitivity.objective[i]:+.3f}")
         con.print(t)
         s, o = data["start"], data["optimum"]
         lim_t = "none" if problem.travel_limit_m is None else f"{problem.travel_limit_m * 1e3:.0f} mm"

@@ -194,7 +194,7 @@ def reconstruct_cmd(
         resample_method=resample_method,  # type: ignore[arg-type]
     )
     _write(rec.profile, output)
-    s = rec.summary()
+    s = rec.to_dict()
     s["output"] = str(output)
 
     def table() -> None:

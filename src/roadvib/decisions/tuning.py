@@ -41,6 +41,7 @@ from roadvib.vocab import DesignMapQuantity, TuningObjective
 __all__ = [
     "DesignMap",
     "ParetoPoint",
+    "Sensitivity",
     "TuningResult",
     "design_map",
     "pareto_front",
@@ -283,7 +284,50 @@ def pareto_front(problem: TuningProblem, *, n: int = 7, start: np.ndarray | None
     return out
 
 
-def sensitivity(problem: TuningProblem, values: np.ndarray, *, rel_step: float = 0.01) -> dict[str, dict[str, float]]:
+@dataclass(frozen=True, eq=False)
+class Sensitivity:
+    """Normalised derivatives ``∂ ln q / ∂ ln p`` of the tuning quantities at one design
+    (:func:`sensitivity`); dimensionless (0.2: a 1 % increase of ``p`` raises ``q`` by 0.2 %).
+
+    Attributes
+    ----------
+    variables
+        The design variables ``p``.
+    objective, travel, tyre
+        Derivative of the criterion, the travel measure and the tyre load RMS, one per
+        variable (0 where a quantity is not positive on both sides).
+    rel_step
+        The central-difference step in ``ln p``.
+    """
+
+    variables: tuple[str, ...]
+    objective: tuple[float, ...]
+    travel: tuple[float, ...]
+    tyre: tuple[float, ...]
+    rel_step: float
+
+    def of(self, variable: str) -> tuple[float, float, float]:
+        """``(objective, travel, tyre)`` derivatives of one variable."""
+        try:
+            i = self.variables.index(variable)
+        except ValueError:
+            raise ParameterError("variable", f"no design variable {variable!r}; have {', '.join(self.variables)}") from None
+        return self.objective[i], self.travel[i], self.tyre[i]
+
+    def to_dict(self) -> dict[str, Any]:
+        """``{variable: {"objective": …, "travel": …, "tyre": …}}``."""
+        return {k: {"objective": a, "travel": b, "tyre": c}
+                for k, a, b, c in zip(self.variables, self.objective, self.travel, self.tyre, strict=True)}
+
+    __repr__ = concise_repr
+
+    def to_frame(self) -> Any:
+        """:class:`pandas.DataFrame`, one row per variable: ``variable, objective, travel, tyre``."""
+        return table_frame({"variable": list(self.variables), "objective": list(self.objective),
+                            "travel": list(self.travel), "tyre": list(self.tyre)})
+
+
+def sensitivity(problem: TuningProblem, values: np.ndarray, *, rel_step: float = 0.01) -> Sensitivity:
     """Normalised derivatives ``(p/J) ∂J/∂p = ∂ ln J / ∂ ln p`` at ``values`` (central
     differences in ``ln p``), for the criterion, the travel measure and the tyre load.
 
@@ -296,15 +340,13 @@ def sensitivity(problem: TuningProblem, values: np.ndarray, *, rel_step: float =
         X[2 * i, i] *= math.exp(rel_step)
         X[2 * i + 1, i] *= math.exp(-rel_step)
     e = problem.evaluate(X)
-    out: dict[str, dict[str, float]] = {}
-    for i, k in enumerate(problem.variables):
-        row = {}
-        for what in ("objective", "travel", "tyre"):
-            a = getattr(e, what)
-            hi, lo = a[2 * i], a[2 * i + 1]
-            row[what] = float((math.log(hi) - math.log(lo)) / (2 * rel_step)) if hi > 0 and lo > 0 else 0.0
-        out[k] = row
-    return out
+    out: dict[str, list[float]] = {}
+    for what in ("objective", "travel", "tyre"):
+        a = getattr(e, what)
+        out[what] = [float((math.log(a[2 * i]) - math.log(a[2 * i + 1])) / (2 * rel_step))
+                     if a[2 * i] > 0 and a[2 * i + 1] > 0 else 0.0 for i in range(d)]
+    return Sensitivity(tuple(problem.variables), tuple(out["objective"]), tuple(out["travel"]),
+                       tuple(out["tyre"]), float(rel_step))
 
 
 @dataclass(frozen=True, eq=False)
@@ -336,7 +378,7 @@ class TuningResult:
     vehicle: VehicleModel
     start: Evaluation
     optimum: Evaluation
-    sensitivity: dict[str, dict[str, float]]
+    sensitivity: Sensitivity
     pareto: list[ParetoPoint] = field(default_factory=list)
     design_map: DesignMap | None = None
     success: bool = True
@@ -367,7 +409,7 @@ class TuningResult:
             "start": self._summary(self.start, self.problem.start),
             "optimum": self._summary(self.optimum, self.values),
             "improvement": self.improvement,
-            "sensitivity": self.sensitivity,
+            "sensitivity": self.sensitivity.to_dict(),
             "pareto": [p.to_dict() for p in self.pareto],
             "optimiser": {"method": "SLSQP", "success": self.success, "message": self.message,
                           "evaluations": self.n_evaluations},

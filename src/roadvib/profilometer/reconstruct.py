@@ -420,8 +420,10 @@ class Reconstruction:
         """Chainages (m) of the reliable part: ``edge_m`` in from each end."""
         return self.profile.start + self.edge_m, self.profile.end - self.edge_m
 
-    def summary(self) -> dict[str, Any]:
-        """Plain dict for JSON/tables (SI units in the key names)."""
+    __repr__ = concise_repr
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dictionary: the design and what it recovers (SI units in the key names)."""
         f = self.filter
         return {
             "device": {"offsets_m": list(f.device.offsets), "weights": list(f.device.weights)},
@@ -445,12 +447,6 @@ class Reconstruction:
             "dx_m": self.profile.dx,
             "start_m": self.profile.start,
         }
-
-    __repr__ = concise_repr
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dictionary: :meth:`summary` (the design and what it recovers)."""
-        return self.summary()
 
     def to_frame(self) -> Any:
         """:class:`pandas.DataFrame` of the reconstructed profile: ``distance_m`` and one
