@@ -115,7 +115,7 @@ def test_measured_two_track_profile_matches_timesim(car, road2):
     np.testing.assert_allclose(contrib.sum(-1), r.mean_square, rtol=1e-9)
     # independent sides would miss the measured roll by more than the tolerance
     ri = response(road2, 20.0, vehicle=car, outputs=outs, coherence="independent")
-    assert abs(ri.rms_of("roll_acceleration") / t["roll_acceleration"] - 1) > 0.05
+    assert abs(ri.rms_of("roll_acceleration") / t.rms_of("roll_acceleration") - 1) > 0.05
 
 
 def test_one_track_profile_both_sides(car, road2):

@@ -196,8 +196,9 @@ def plan_cmd(
     from roadvib.analysis import plan_road
     from roadvib.decisions.plan import candidate_repairs, parse_target
     from roadvib.vehicle import load_vehicle
+    from roadvib.vocab import PLAN_STRATEGIES
 
-    if strategy not in ("greedy", "exact"):
+    if strategy not in PLAN_STRATEGIES:
         raise ParameterError("--strategy", f"choose greedy or exact, got {strategy!r}")
     prof = read.read(profile)
     v = parse_speeds(speed, name="--speed")

@@ -48,6 +48,7 @@ from roadvib.vehicle import kernels
 from roadvib.vehicle.base import VehicleModel
 from roadvib.vehicle.library import load_vehicle
 from roadvib.vehicle.sweep import batch_output_receptance
+from roadvib.vocab import WeightingName
 
 __all__ = [
     "Evaluation",
@@ -56,7 +57,7 @@ __all__ = [
     "read_bounds_toml",
 ]
 
-WeightingSpec = str | Callable[[np.ndarray], np.ndarray]
+WeightingSpec = WeightingName | Callable[[np.ndarray], np.ndarray]
 
 _TUNABLE = ("suspension_stiffness", "suspension_damping", "seat_stiffness", "seat_damping")
 _CHUNK = 256
@@ -269,7 +270,7 @@ class TuningProblem:
             if w2.shape != f.shape:
                 raise ParameterError("weighting", "a weighting callable must return |W(f)|² of the shape of f")
         else:
-            w2 = weighting_magnitude(f, str(self.weighting)) ** 2
+            w2 = weighting_magnitude(f, self.weighting) ** 2
         self.frequency_hz = f
         self._rv_speeds = rv_v
         self._W = W
