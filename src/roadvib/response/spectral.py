@@ -286,6 +286,13 @@ class Response:
         {output: value}, ``units``, ``psd`` {``frequency_hz``, output: values} (the
         ``roadvib response --format json`` layout). With ``None``: the sweep, ``speeds_m_s``
         and ``rms`` {output: [value per speed]}.
+
+        The two layouts are the JSON of ``roadvib response --speed`` (one speed, with its
+        PSD) and ``roadvib response --speeds`` (a sweep, no PSD), and ``roadvib analyze``
+        embeds the first; they stay as they are so that JSON does not change. The fields
+        they share (``vehicle``, ``road``, ``band_cycles_per_m``, ``units``, ``inputs``,
+        ``coherence``, ``note``) are the same; only ``speed_m_s``/``rms`` scalars become
+        ``speeds_m_s``/``rms`` lists. :meth:`to_frame` is the one long table of every speed.
         """
         base: dict[str, Any] = {
             "vehicle": self.vehicle,
