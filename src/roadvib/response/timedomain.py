@@ -64,7 +64,7 @@ class TimeResponse:
     Attributes
     ----------
     time_s
-        Time of each sample, s, shape ``(N,)`` (0 at the start).
+        Time of each sample, s, shape ``(N,)`` (0 at the start; :meth:`skip` keeps the times).
     distance_m
         Chainage of the first axle at each sample, m, ``(N,)``.
     outputs
