@@ -106,16 +106,16 @@ def test_measured_two_track_profile_matches_timesim(car, road2):
     outs = ["heave_acceleration", "roll_acceleration"]
     r = response(road2, 20.0, vehicle=car, outputs=outs)
     assert r.inputs.coherence == "measured" and not r.note
-    t = simulate(car, road2, 20.0, outs).rms(skip_m=50.0)
+    t = simulate(car, road2, 20.0, outs).skip(skip_m=50.0)
     for o in outs:
-        assert r.rms_of(o) == pytest.approx(t[o], rel=0.03)
+        assert r.rms_of(o) == pytest.approx(t.rms_of(o), rel=0.03)
     # the PSD integrates to the RMS and band contributions add up
     np.testing.assert_allclose(np.sqrt((r.psd[:, 0] * r.weights[0]).sum(-1)), r.rms[:, 0], rtol=1e-9)
     _, contrib = r.band_mean_square()
     np.testing.assert_allclose(contrib.sum(-1), r.mean_square, rtol=1e-9)
     # independent sides would miss the measured roll by more than the tolerance
     ri = response(road2, 20.0, vehicle=car, outputs=outs, coherence="independent")
-    assert abs(ri.rms_of("roll_acceleration") / t["roll_acceleration"] - 1) > 0.05
+    assert abs(ri.rms_of("roll_acceleration") / t.rms_of("roll_acceleration") - 1) > 0.05
 
 
 def test_one_track_profile_both_sides(car, road2):
@@ -172,7 +172,7 @@ def test_analyze_runs_for_vehicles(name):
     for o in ("roll_acceleration", "seat_acceleration"):
         assert (o in outs) == (o in model.output_names())
     assert np.all(np.isfinite(res.response.rms)) and np.all(res.response.rms[:2] > 0)
-    assert np.isfinite(res.comfort["a_w_m_s2"])
+    assert np.isfinite(res.comfort.a_w_m_s2)
     if "roll" in model.output_specs():
         assert "one track" in res.response.note and "one track" in res.locate.note
 

@@ -144,7 +144,7 @@ def tune_cmd(
             t.add_column(col)
         for i, k in enumerate(problem.variables):
             t.add_row(k, f"{problem.start[i]:.5g}", f"{result.values[i]:.5g}",
-                      f"{problem.lower[i]:.4g}-{problem.upper[i]:.4g}", f"{result.sensitivity[k]['objective']:+.3f}")
+                      f"{problem.lower[i]:.4g}-{problem.upper[i]:.4g}", f"{result.sensitivity.objective[i]:+.3f}")
         con.print(t)
         s, o = data["start"], data["optimum"]
         lim_t = "none" if problem.travel_limit_m is None else f"{problem.travel_limit_m * 1e3:.0f} mm"
@@ -196,8 +196,9 @@ def plan_cmd(
     from roadvib.analysis import plan_road
     from roadvib.decisions.plan import candidate_repairs, parse_target
     from roadvib.vehicle import load_vehicle
+    from roadvib.vocab import PLAN_STRATEGIES
 
-    if strategy not in ("greedy", "exact"):
+    if strategy not in PLAN_STRATEGIES:
         raise ParameterError("--strategy", f"choose greedy or exact, got {strategy!r}")
     prof = read.read(profile)
     v = parse_speeds(speed, name="--speed")
