@@ -31,6 +31,7 @@ type                         values                             used by
 :data:`Regularisation`       wiener, tikhonov                   profilometer inverse filter
 :data:`ReconstructResample`  anti-alias, average                profilometer reconstruction
 :data:`ZeroSearch`           auto, analytic, numeric            ``ChordDevice.zeros``
+:data:`FigureLayout`         constrained, tight                 new figures (``plot``)
 ===========================  =================================  ===========================
 
 Layer: core (imports nothing from roadvib).
@@ -46,6 +47,7 @@ __all__ = [
     "COMFORT_METHODS",
     "DESIGN_MAP_QUANTITIES",
     "DETRENDS",
+    "FIGURE_LAYOUTS",
     "FRF_KINDS",
     "INTERPOLATIONS",
     "LOCATE_FOCUSES",
@@ -69,6 +71,7 @@ __all__ = [
     "DesignMapQuantity",
     "Detrend",
     "FRFKind",
+    "FigureLayout",
     "Interpolation",
     "LocateFocus",
     "OccupantModel",
@@ -180,3 +183,8 @@ RECONSTRUCT_RESAMPLES: tuple[ReconstructResample, ...] = get_args(ReconstructRes
 ZeroSearch = Literal["auto", "analytic", "numeric"]
 """How the zeros of a chord device's gain are found."""
 ZERO_SEARCHES: tuple[ZeroSearch, ...] = get_args(ZeroSearch)
+
+# ---------------------------------------------------------------- figures
+FigureLayout = Literal["constrained", "tight"]
+"""matplotlib's layout engine of a new figure."""
+FIGURE_LAYOUTS: tuple[FigureLayout, ...] = get_args(FigureLayout)

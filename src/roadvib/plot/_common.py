@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import Any
+
+from roadvib.vocab import FigureLayout
 
 __all__ = ["axes_or_new"]
 
 
-def axes_or_new(ax: Any, *, figsize: tuple[float, float] | None = None, layout: Literal["constrained", "tight"] | None = None,
+def axes_or_new(ax: Any, *, figsize: tuple[float, float] | None = None, layout: FigureLayout | None = None,
                 rows: int = 1, pyplot: bool = True) -> Any:
     """``ax`` itself, or new axes on a new figure when ``ax`` is ``None``.
 
