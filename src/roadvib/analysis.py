@@ -366,9 +366,8 @@ def analyze(
     # the response reads the profile itself: the whole-record spectrum (the same for every
     # band); a vehicle on two wheel paths gets the measured auto and cross spectra of
     # tracks 0 and 1, or both sides on a one-track profile (noted)
-    road_src: Any = profile
-    resp = _response.response(road_src, speed_m_s, vehicle=model, band=band, keep_psd=True)
-    sweep = _response.response(road_src, sweep_v, vehicle=model, band=band, keep_psd=False)
+    resp = _response.response(model, profile, speed_m_s, band=band, keep_psd=True)
+    sweep = _response.response(model, profile, sweep_v, band=band, keep_psd=False)
     comfort = _comfort.spectral_comfort(model, resp.frequency_hz, speed_m_s, resp.road_psd(0))
     harmful = _critical.harmful_wavelengths(model, speed_m_s)
     critical = _critical.critical_speeds(model)
@@ -377,10 +376,10 @@ def analyze(
     criterion = (_condition.PlanTarget() if plan_target is None else
                  _condition.parse_target(plan_target) if isinstance(plan_target, str) else plan_target)
     limit = criterion.comfort_limit_m_s2
-    loc = _locate.locate(profile, speed_m_s, vehicle=model, window_m=window_m, step_m=0.5 * window_m, band=band,
+    loc = _locate.locate(model, profile, speed_m_s, window_m=window_m, step_m=0.5 * window_m, band=band,
                          threshold_m_s2=limit if limit is not None else _condition.DEFAULT_A_V_LIMIT_M_S2)
     step("repair plan")
-    plan = plan_road(profile, [speed_m_s], target=criterion, vehicle=model, window_m=window_m, band=band,
+    plan = plan_road(model, profile, [speed_m_s], target=criterion, window_m=window_m, band=band,
                      located=loc)
     criterion = plan.target
     plan_target = str(criterion)
@@ -397,11 +396,11 @@ def analyze(
 
 
 def plan_road(
+    vehicle: VehicleModel,
     profile: Profile,
     speeds_m_s: float | Sequence[float] | np.ndarray,
     *,
     target: str | _condition.PlanTarget | None = None,
-    vehicle: str | Path | VehicleModel | None = None,
     window_m: float = 50.0,
     band: tuple[float, float] = _road_input.DEFAULT_BAND,
     candidates: Sequence[Any] | None = None,
@@ -419,14 +418,14 @@ def plan_road(
 
     Parameters
     ----------
+    vehicle
+        The vehicle (:func:`roadvib.vehicle.load_vehicle` gives one from a name or a file).
     profile
         The road.
     speeds_m_s
         Design speed(s), m/s.
     target
         :class:`~roadvib.decisions.condition.PlanTarget` or its text (default ``av<=0.315``).
-    vehicle
-        Vehicle name, TOML path or model (default ``barbosa2012``).
     window_m
         Window of the criterion, m (step: half a window).
     band
@@ -451,7 +450,7 @@ def plan_road(
     tgt = (_condition.PlanTarget() if target is None else
            _condition.parse_target(target) if isinstance(target, str) else target)
     tgt = dataclasses.replace(tgt, window_segments=2)
-    return _repair_plan.plan(profile, speeds_m_s, target=tgt, vehicle=vehicle if not isinstance(vehicle, Path)
-                             else str(vehicle), candidates=candidates, cost_per_m=cost_per_m, traffic=traffic,
+    return _repair_plan.plan(vehicle, profile, speeds_m_s, target=tgt, candidates=candidates,
+                             cost_per_m=cost_per_m, traffic=traffic,
                              strategy=strategy,  # type: ignore[arg-type]
                              segment_length_m=0.5 * window_m, band=band, located=located)

@@ -260,6 +260,7 @@ def _response(chunk: Profile, config: BatchConfig, models: dict[str, Any], seg0:
     (m/s², NaN without the comfort module) per segment. The seconds spent in the comfort
     evaluation are added to ``timings["comfort"]``."""
     resp_mod = importlib.import_module("roadvib.response.spectral")
+    from roadvib.road.input_spectrum import RoadSpectrum
     comfort = _optional("roadvib.response.comfort")
     speeds = np.asarray(config.speeds_m_s)
     band = config.bands.response_cycles_per_m
@@ -273,7 +274,8 @@ def _response(chunk: Profile, config: BatchConfig, models: dict[str, Any], seg0:
         for k in range(min(2, chunk.n_tracks)):
             for label, model in models.items():
                 outs = outputs[label]
-                r = resp_mod.response(road, speeds, vehicle=model, outputs=outs, band=band,
+                rk = road if spectra is None else RoadSpectrum.from_psd(road, track=k)
+                r = resp_mod.response(model, rk, speeds, outputs=outs, band=band,
                                       keep_psd=False, track=k)
                 n1, n2 = r.band_cycles_per_m
                 for iv, v in enumerate(speeds):
@@ -306,7 +308,7 @@ def _locate(chunk: Profile, config: BatchConfig, models: dict[str, Any], start: 
     if chunk.length < lc.window_m:
         return flag, wavelength
     for model in models.values():
-        res = loc_mod.locate(chunk, max(config.speeds_m_s), vehicle=model, window_m=lc.window_m,
+        res = loc_mod.locate(model, chunk, max(config.speeds_m_s), window_m=lc.window_m,
                              threshold_m_s2=lc.a_v_threshold_m_per_s2,
                              band=config.bands.response_cycles_per_m, track=0)
         for sec in res.sections:

@@ -103,7 +103,10 @@ def tune_cmd(
     from roadvib.decisions.tuning_problem import TuningProblem, read_bounds_toml
     from roadvib.vehicle import load_vehicle, write_vehicle_toml
 
-    roads: list = [read.read(p) for p in (profiles or [])] + [c.strip().upper() for c in iso_class]
+    from roadvib.road.input_spectrum import RoadSpectrum
+
+    roads = ([RoadSpectrum.from_profile(read.read(p)) for p in (profiles or [])]
+             + [RoadSpectrum.iso_class(c.strip().upper()) for c in iso_class])
     if not roads:
         raise ParameterError("roads", "give PROFILE files or --iso-class (e.g. --iso-class C)")
     problem = TuningProblem(
@@ -213,9 +216,9 @@ def plan_cmd(
                 raise ParameterError("--section", f"expected START..END, got {s!r}")
             secs.append((parse_length(a.strip(), name="--section", positive=False),
                          parse_length(b.strip(), name="--section")))
-        cands = candidate_repairs(prof, float(v[0]), vehicle=model, sections=secs)
+        cands = candidate_repairs(model, prof, float(v[0]), sections=secs)
     with progress_status(quiet, "planning repairs"):
-        result = plan_road(prof, v, target=tgt, vehicle=model, candidates=cands, cost_per_m=cost_per_m,
+        result = plan_road(model, prof, v, target=tgt, candidates=cands, cost_per_m=cost_per_m,
                            traffic=traffic, strategy=strategy, window_m=win_m)
     data = result.to_dict()
     rt = result.target

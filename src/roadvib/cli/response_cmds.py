@@ -105,6 +105,7 @@ def response_cmd(
         harmful_wavelengths,
         wavelength_contributions,
     )
+    from roadvib.profile import Profile
     from roadvib.response.spectral import response
     from roadvib.road.input_spectrum import COHERENCE_MODELS, RoadSpectrum
     from roadvib.vehicle import load_vehicle
@@ -123,8 +124,9 @@ def response_cmd(
     v = (parse_speeds(speeds, name="--speeds") if speeds is not None
          else np.array([parse_speed(speed or DESIGN_SPEED, name="--speed")]))
     model = load_vehicle(vehicle)
+    road: Profile | RoadSpectrum
     if profile is not None:
-        road: Any = read.read(profile)
+        road = read.read(profile)
     elif iso_class is not None:
         road = RoadSpectrum.iso_class(iso_class)
     else:
@@ -133,7 +135,7 @@ def response_cmd(
     if coherence is not None and coherence not in COHERENCE_MODELS:
         raise ParameterError("--coherence", f"expected one of {', '.join(COHERENCE_MODELS)}, got {coherence!r}")
     width = None if track_width is None else parse_length(track_width, name="--track-width")
-    r = response(road, v, vehicle=model, outputs=outs, band=(n1, n2), coherence=coherence,  # type: ignore[arg-type]
+    r = response(model, road, v, outputs=outs, band=(n1, n2), coherence=coherence,  # type: ignore[arg-type]
                  track_width_m=width)
 
     def comfort_at(k: int) -> dict[str, Any]:
@@ -241,10 +243,11 @@ def locate_cmd(
     read: ReadOptions,
 ) -> None:
     from roadvib.decisions.locate import locate
+    from roadvib.vehicle import load_vehicle
 
     prof = read.read(profile)
     res = locate(
-        prof, parse_speed(speed, name="--speed"), vehicle=vehicle, window_m=parse_length(window, name="--window"),
+        load_vehicle(vehicle), prof, parse_speed(speed, name="--speed"), window_m=parse_length(window, name="--window"),
         step_m=None if step is None else parse_length(step, name="--step"), band=_parse_band(band),
         threshold_m_s2=threshold, relative_threshold=relative_threshold, focus=focus,
     )

@@ -86,7 +86,7 @@ def simulate_cmd(
     except ParameterError:
         extra, points = [], []  # no heave output: no comfort
     with progress_status(quiet, f"simulating {prof.length:.0f} m"):
-        r = simulate(model, prof, v, outs + extra)
+        r = simulate(model, prof, v, outputs=outs + extra)
     hist = r.histories(skip_m=skip_m)
     full = r.to_dict(skip_m=skip_m)
     data: dict[str, Any] = {
@@ -108,7 +108,7 @@ def simulate_cmd(
     if "note" in full:
         data["note"] = full["note"]
     if points:
-        data["comfort"] = time_comfort(hist, 1.0 / r.dt, model, seats=points)
+        data["comfort"] = time_comfort(model, hist, 1.0 / r.dt, seats=points)
         if 0.5 / r.dt < 80.0:
             data["comfort"]["note"] = (f"sampling {1 / r.dt:.4g} Hz: content above {0.5 / r.dt:.4g} Hz "
                                        "(of the 0.5-80 Hz weighting range) is not simulated")

@@ -49,8 +49,7 @@ from roadvib.results import concise_repr, table_frame
 from roadvib.road.input_spectrum import DEFAULT_BAND, check_band
 from roadvib.road.roughness import iri_segments
 from roadvib.standards.iso_2631_1 import comfort_class
-from roadvib.vehicle.base import VehicleModel
-from roadvib.vehicle.library import load_vehicle
+from roadvib.vehicle.base import VehicleModel, require_vehicle
 
 __all__ = ["DEFAULT_A_V_LIMIT_M_S2", "ConditionEvaluator", "LocalResponse", "PlanTarget", "RepairCriterion", "RoadCondition",
            "parse_target", "road_condition"]
@@ -345,12 +344,12 @@ class ConditionEvaluator:
 
     Parameters
     ----------
+    vehicle
+        The vehicle.
     profile
         The road.
     speeds_m_s
         Design speeds, m/s.
-    vehicle
-        Vehicle (default ``barbosa2012``).
     segment_length_m
         Segment length, m.
     band
@@ -368,12 +367,12 @@ class ConditionEvaluator:
     golden car's state is the road's).
     """
 
-    def __init__(self, profile: Profile, speeds_m_s: float | Sequence[float] | np.ndarray, *,
-                 vehicle: str | VehicleModel | None = None, segment_length_m: float = 100.0,
+    def __init__(self, vehicle: VehicleModel, profile: Profile,
+                 speeds_m_s: float | Sequence[float] | np.ndarray, *, segment_length_m: float = 100.0,
                  band: tuple[float, float] = DEFAULT_BAND, track: int = 0) -> None:
         from roadvib.response.along import _profile_tracks, comfort_along
 
-        self.model = load_vehicle(vehicle)
+        self.model = require_vehicle(vehicle)
         v = np.atleast_1d(np.asarray(speeds_m_s, dtype=float))
         if np.any(~np.isfinite(v)) or np.any(v <= 0):
             raise ParameterError("speed", "speeds must be finite and > 0 m/s")
@@ -398,7 +397,7 @@ class ConditionEvaluator:
         self.local = []
         ptracks = _profile_tracks(self.model, profile, track)[0]
         for k, speed in enumerate(v):
-            ca = comfort_along(profile, float(speed), vehicle=self.model, band=band, track=track, full_grid=True)
+            ca = comfort_along(self.model, profile, float(speed), band=band, track=track, full_grid=True)
             if ca.weighted.shape[1] != n:
                 raise AssertionError("response grid differs from the profile grid")
             self.iz = ca.axes.index("z")
@@ -490,10 +489,10 @@ class ConditionEvaluator:
 
 
 def road_condition(
+    vehicle: VehicleModel,
     profile: Profile,
     speeds_m_s: float | Sequence[float] | np.ndarray,
     *,
-    vehicle: str | VehicleModel | None = None,
     segment_length_m: float = 100.0,
     band: tuple[float, float] = DEFAULT_BAND,
     track: int = 0,
@@ -504,5 +503,5 @@ def road_condition(
     The response is that of :func:`roadvib.response.along.comfort_along` (front-axle chainage); a
     segment's value is over the samples whose chainage lies in it.
     """
-    return ConditionEvaluator(profile, speeds_m_s, vehicle=vehicle, segment_length_m=segment_length_m,
+    return ConditionEvaluator(vehicle, profile, speeds_m_s, segment_length_m=segment_length_m,
                               band=band, track=track).condition()

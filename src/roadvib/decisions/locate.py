@@ -58,8 +58,7 @@ from roadvib.response.along import (
 from roadvib.results import concise_repr, records_frame
 from roadvib.road.input_spectrum import DEFAULT_BAND, check_band
 from roadvib.standards.iso_2631_1 import comfort_class
-from roadvib.vehicle.base import VehicleModel
-from roadvib.vehicle.library import load_vehicle
+from roadvib.vehicle.base import VehicleModel, require_vehicle
 
 __all__ = ["AlongRoad", "ComfortAlong", "LocateResult", "Section", "comfort_along", "comfort_outputs", "harmful_band",
            "locate", "response_along"]
@@ -201,10 +200,10 @@ def _band_filters(n: np.ndarray, n1: float, n2: float,
 
 
 def locate(
+    vehicle: VehicleModel,
     profile: Profile,
     speed_m_s: float,
     *,
-    vehicle: str | VehicleModel | None = None,
     window_m: float = 50.0,
     step_m: float | None = None,
     band: tuple[float, float] = DEFAULT_BAND,
@@ -218,13 +217,13 @@ def locate(
 
     Parameters
     ----------
+    vehicle
+        The vehicle; it needs outputs ``heave_acceleration`` and, optionally,
+        ``pitch_acceleration``, ``roll_acceleration``.
     profile
         Road profile.
     speed_m_s
         Speed, m/s.
-    vehicle
-        Vehicle name, TOML path or model (default ``barbosa2012``); it needs outputs
-        ``heave_acceleration`` and, optionally, ``pitch_acceleration``, ``roll_acceleration``.
     window_m
         Window length, m (default 50).
     step_m
@@ -261,7 +260,7 @@ def locate(
     """
     from roadvib.decisions.condition import DEFAULT_A_V_LIMIT_M_S2
 
-    model = load_vehicle(vehicle)
+    model = require_vehicle(vehicle)
     names = model.output_names()
     if "heave_acceleration" not in names:
         raise ParameterError("vehicle", f"{model.name!r} has no heave_acceleration output")

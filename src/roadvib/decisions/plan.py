@@ -42,8 +42,7 @@ from roadvib.errors import AnalysisError, ParameterError
 from roadvib.profile import Profile
 from roadvib.results import concise_repr, records_frame
 from roadvib.road.input_spectrum import DEFAULT_BAND
-from roadvib.vehicle.base import VehicleModel
-from roadvib.vehicle.library import load_vehicle
+from roadvib.vehicle.base import VehicleModel, require_vehicle
 
 __all__ = [
     "PlanResult",
@@ -57,10 +56,10 @@ __all__ = [
 
 # ---------------------------------------------------------------------------- candidates
 def candidate_repairs(
+    vehicle: VehicleModel,
     profile: Profile,
     speed_m_s: float,
     *,
-    vehicle: str | VehicleModel | None = None,
     sections: Sequence[tuple[float, float]] | None = None,
     methods: Sequence[RepairMethod] = ("band", "class", "grind"),
     condition: RoadCondition | None = None,
@@ -85,7 +84,7 @@ def candidate_repairs(
     """
     from roadvib.decisions.locate import harmful_band, locate
 
-    model = load_vehicle(vehicle)
+    model = require_vehicle(vehicle)
     x0, x1 = float(profile.start), float(profile.end)
     items: list[tuple[float, float, tuple[float, float]]] = []
     hb = harmful_band(model, float(speed_m_s))
@@ -100,7 +99,7 @@ def candidate_repairs(
         items.append((float(a), float(b), default_band))
     if sections is None:
         loc = located if located is not None else locate(
-            profile, float(speed_m_s), vehicle=model, threshold_m_s2=locate_threshold_m_s2,
+            model, profile, float(speed_m_s), threshold_m_s2=locate_threshold_m_s2,
                      window_m=locate_window_m, step_m=locate_step_m, band=band)
         for s in loc.sections:
             lam = float(s.dominant_wavelength_m) if np.isfinite(s.dominant_wavelength_m) else 30.0
@@ -272,11 +271,11 @@ def _region(r: Repair, margin_m: float) -> tuple[float, float]:
 
 
 def plan(
+    vehicle: VehicleModel,
     profile: Profile,
     speeds_m_s: float | Sequence[float] | np.ndarray,
     *,
     target: PlanTarget | str | None = None,
-    vehicle: str | VehicleModel | None = None,
     candidates: Sequence[Repair] | None = None,
     cost_per_m: float | dict[str, float] = 1.0,
     traffic: float = 1.0,
@@ -291,6 +290,8 @@ def plan(
 
     Parameters
     ----------
+    vehicle
+        The vehicle.
     profile
         The road.
     speeds_m_s
@@ -299,8 +300,6 @@ def plan(
     target
         :class:`~roadvib.decisions.condition.PlanTarget` or its text (:func:`parse_target`); default
         the criterion ``av<=0.315`` (ISO 2631-1 "not uncomfortable" at every segment).
-    vehicle
-        Vehicle (default ``barbosa2012``).
     candidates
         Repairs to choose from (default :func:`candidate_repairs`, located with the target's
         windows, ``window_segments`` × ``segment_length_m`` every ``segment_length_m``,
@@ -332,13 +331,13 @@ def plan(
     PlanResult
     """
     tgt = PlanTarget() if target is None else parse_target(target) if isinstance(target, str) else target
-    model = load_vehicle(vehicle)
+    model = require_vehicle(vehicle)
     v = np.atleast_1d(np.asarray(speeds_m_s, dtype=float))
-    ev = evaluator or ConditionEvaluator(profile, v, vehicle=model, segment_length_m=segment_length_m, band=band)
+    ev = evaluator or ConditionEvaluator(model, profile, v, segment_length_m=segment_length_m, band=band)
     need_iri = tgt.kind in ("iri", "max_iri") or tgt.max_iri_m_per_km is not None
     before = ev.condition()
     cands = list(candidates) if candidates is not None else candidate_repairs(
-        profile, float(v[0]), vehicle=model, condition=before, target=tgt, band=band,
+        model, profile, float(v[0]), condition=before, target=tgt, band=band,
         locate_threshold_m_s2=tgt.comfort_limit_m_s2, locate_window_m=segment_length_m * tgt.window_segments,
         locate_step_m=segment_length_m, located=located)
 

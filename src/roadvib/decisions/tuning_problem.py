@@ -42,11 +42,10 @@ from roadvib.errors import AnalysisError, ParameterError
 from roadvib.response.comfort import SeatPoint, seat_axes
 from roadvib.response.spectral import clipped_trapezoid_weights
 from roadvib.results import concise_repr, table_frame
-from roadvib.road.input_spectrum import DEFAULT_BAND, RoadSpectrum, road_spectrum
+from roadvib.road.input_spectrum import DEFAULT_BAND, RoadSpectrum
 from roadvib.standards.iso_2631_1 import weighting_magnitude
 from roadvib.vehicle import kernels
-from roadvib.vehicle.base import VehicleModel
-from roadvib.vehicle.library import load_vehicle
+from roadvib.vehicle.base import VehicleModel, require_vehicle
 from roadvib.vehicle.sweep import batch_output_receptance
 
 __all__ = [
@@ -141,10 +140,11 @@ class TuningProblem:
     Parameters
     ----------
     vehicle
-        Built-in name, TOML path or model.
+        The vehicle to tune (its parameters are the starting point).
     roads
-        One road or a list: ISO 8608 class letters, :class:`~roadvib.road.input_spectrum.RoadSpectrum`,
-        measured spectra or :class:`~roadvib.profile.base.Profile` objects (their PSD is used).
+        One road PSD or a list (:class:`~roadvib.road.input_spectrum.RoadSpectrum`:
+        ``RoadSpectrum.iso_class("C")``, ``.power_law``, ``.from_psd``, or a measured
+        profile's ``RoadSpectrum.from_profile``).
     speeds_m_s
         Design speeds, m/s.
     road_weights, speed_weights
@@ -174,8 +174,8 @@ class TuningProblem:
 
     def __init__(
         self,
-        vehicle: str | VehicleModel | None,
-        roads: Any,
+        vehicle: VehicleModel,
+        roads: RoadSpectrum | Sequence[RoadSpectrum],
         speeds_m_s: float | Sequence[float] | np.ndarray,
         *,
         road_weights: Sequence[float] | None = None,
@@ -190,11 +190,15 @@ class TuningProblem:
         band: tuple[float, float] = DEFAULT_BAND,
         points_per_decade: int = 100,
     ) -> None:
-        self.base = load_vehicle(vehicle)
-        road_list = list(roads) if isinstance(roads, list | tuple) and not _is_pair(roads) else [roads]
+        self.base = require_vehicle(vehicle)
+        road_list = [roads] if isinstance(roads, RoadSpectrum) else list(roads)
         if not road_list:
             raise ParameterError("roads", "need at least one road")
-        self.roads: list[RoadSpectrum] = [road_spectrum(r, band=band) for r in road_list]
+        for r in road_list:
+            if not isinstance(r, RoadSpectrum):
+                raise ParameterError("roads", "expected RoadSpectrum objects (RoadSpectrum.iso_class, "
+                                     f".power_law, .from_psd, .from_profile), got {type(r).__name__}")
+        self.roads: list[RoadSpectrum] = road_list
         self.road_weights = _normalise(road_weights, len(self.roads), "road_weights")
         v = np.atleast_1d(np.asarray(speeds_m_s, dtype=float))
         if v.ndim != 1 or v.size == 0 or np.any(~np.isfinite(v)) or np.any(v <= 0):
@@ -347,10 +351,6 @@ class TuningProblem:
             "seat_x_m": self.seat.x_m,
             "weighting": self.weighting if isinstance(self.weighting, str) else "custom",
         }
-
-
-def _is_pair(x: Any) -> bool:
-    return isinstance(x, tuple) and len(x) == 2 and all(isinstance(t, int | float) for t in x)
 
 
 def _normalise(w: Sequence[float] | None, n: int, name: str) -> np.ndarray:

@@ -130,7 +130,7 @@ def paper_figure_data(number: int, *, seed: int = _SEED) -> dict[str, Any]:
         return out
     from roadvib.response.spectral import response
 
-    r = response(road, 120 / 3.6, vehicle="barbosa2012", outputs=["heave_acceleration", "pitch_acceleration"])
+    r = response(load_vehicle("barbosa2012"), road, 120 / 3.6, outputs=["heave_acceleration", "pitch_acceleration"])
     f = r.frequency_hz
     sel = (f >= 0.5) & (f <= 20.0) & (r.weights[0] > 0)
     assert r.psd is not None

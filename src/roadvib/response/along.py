@@ -41,8 +41,7 @@ from roadvib.profile import Profile
 from roadvib.results import concise_repr, table_frame
 from roadvib.road.input_spectrum import DEFAULT_BAND, check_band
 from roadvib.standards import iso_2631_1
-from roadvib.vehicle.base import VehicleModel
-from roadvib.vehicle.library import load_vehicle
+from roadvib.vehicle.base import VehicleModel, require_vehicle
 
 __all__ = ["AlongRoad", "ComfortAlong", "comfort_along", "comfort_outputs", "response_along"]
 
@@ -229,10 +228,10 @@ def _synth(F: _Filtered, Yk: np.ndarray) -> np.ndarray:
 
 
 def response_along(
+    vehicle: VehicleModel,
     profile: Profile,
     speed_m_s: float,
     *,
-    vehicle: str | VehicleModel | None = None,
     outputs: Sequence[str] = ("heave_acceleration", "pitch_acceleration"),
     band: tuple[float, float] = DEFAULT_BAND,
     track: int = 0,
@@ -242,14 +241,14 @@ def response_along(
 
     Parameters
     ----------
+    vehicle
+        The vehicle.
     profile
         Road profile (elevation in m); ``track`` selects the wheel path of a one-track
         vehicle. A vehicle on two tracks (full car) reads tracks 0 and 1, each input its own
         track; on a one-track profile both sides run on it (``note`` says so).
     speed_m_s
         Speed, m/s.
-    vehicle
-        Vehicle name, TOML path or model (default ``barbosa2012``).
     outputs
         Output names.
     band
@@ -263,7 +262,7 @@ def response_along(
     AlongRoad
         Signals sampled at ``dx_out <= 1/(4 n2)`` along the front-axle chainage.
     """
-    model = load_vehicle(vehicle)
+    model = require_vehicle(vehicle)
     v = float(speed_m_s)
     if not np.isfinite(v) or v <= 0:
         raise ParameterError("speed", f"must be > 0 m/s, got {speed_m_s!r}")
@@ -363,10 +362,10 @@ def comfort_outputs(model: VehicleModel) -> tuple[str, ...]:
 
 
 def comfort_along(
+    vehicle: VehicleModel,
     profile: Profile,
     speed_m_s: float,
     *,
-    vehicle: str | VehicleModel | None = None,
     band: tuple[float, float] = DEFAULT_BAND,
     track: int = 0,
     full_grid: bool = False,
@@ -376,7 +375,7 @@ def comfort_along(
     ``full_grid=True`` samples the result on the profile's own grid (``dx``), as the
     repair planner needs to add the response to a local change of the road.
     """
-    model = load_vehicle(vehicle)
+    model = require_vehicle(vehicle)
     v = float(speed_m_s)
     if not np.isfinite(v) or v <= 0:
         raise ParameterError("speed", f"must be > 0 m/s, got {speed_m_s!r}")

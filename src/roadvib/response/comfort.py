@@ -75,7 +75,7 @@ from roadvib.standards.iso_2631_1 import (
     weighting_magnitude,
     weighting_response,
 )
-from roadvib.vehicle.base import VehicleModel
+from roadvib.vehicle.base import VehicleModel, require_vehicle
 
 __all__ = [
     "DEFAULT_SEATS",
@@ -378,18 +378,19 @@ def spectral_comfort(
 
 
 def time_comfort(
+    vehicle: VehicleModel,
     histories: Mapping[str, np.ndarray],
     fs: float,
-    model: VehicleModel,
     *,
     seats: Sequence[SeatPoint] = DEFAULT_SEATS,
     method: Literal["fft", "filter"] = "fft",
 ) -> dict[str, Any]:
-    """Comfort from simulated acceleration histories sampled at ``fs`` (Hz).
+    """Comfort from simulated acceleration histories of ``vehicle`` sampled at ``fs`` (Hz).
 
     ``histories`` must hold every output of :func:`seat_outputs` (m/s², rad/s²); cut the
     initial transient before calling.
     """
+    model = require_vehicle(vehicle)
     res: dict[str, dict[str, float]] = {}
     for seat in seats:
         res[seat.name] = {}

@@ -29,8 +29,7 @@ import numpy as np
 from roadvib.errors import ParameterError
 from roadvib.response.spectral import Response, octave_band_edges
 from roadvib.results import concise_repr, records_frame
-from roadvib.vehicle.base import VehicleModel
-from roadvib.vehicle.library import load_vehicle
+from roadvib.vehicle.base import VehicleModel, require_vehicle
 
 __all__ = [
     "BandContributions",
@@ -54,13 +53,13 @@ def wheelbase_m(model: VehicleModel) -> float | None:
     return float(x.max() - x.min())
 
 
-def harmful_wavelengths(vehicle: str | VehicleModel | None, speed_m_s: float) -> list[dict[str, Any]]:
+def harmful_wavelengths(vehicle: VehicleModel, speed_m_s: float) -> list[dict[str, Any]]:
     """Road wavelength that excites each mode at a speed, ``λ = V / f``.
 
     Parameters
     ----------
     vehicle
-        Vehicle name, TOML path or model (default ``barbosa2012``).
+        The vehicle.
     speed_m_s
         Speed, m/s (> 0).
 
@@ -74,7 +73,7 @@ def harmful_wavelengths(vehicle: str | VehicleModel | None, speed_m_s: float) ->
     v = float(speed_m_s)
     if not np.isfinite(v) or v <= 0:
         raise ParameterError("speed", f"must be > 0 m/s, got {speed_m_s!r}")
-    model = load_vehicle(vehicle)
+    model = require_vehicle(vehicle)
     out = []
     for i, m in enumerate(model.modes()):
         if m.undamped_hz <= 0:
@@ -135,7 +134,7 @@ class CriticalSpeed:
 
 
 def critical_speeds(
-    vehicle: str | VehicleModel | None = None,
+    vehicle: VehicleModel,
     *,
     speed_range_m_s: tuple[float, float] = (1.0, 70.0),
     max_order: int = 10,
@@ -145,7 +144,7 @@ def critical_speeds(
     Parameters
     ----------
     vehicle
-        Vehicle name, TOML path or model (default ``barbosa2012``).
+        The vehicle.
     speed_range_m_s
         Keep speeds inside this range, m/s.
     max_order
@@ -163,7 +162,7 @@ def critical_speeds(
     mode: which one matters depends on the output (heave sees the bounce filter, pitch the
     pitch filter) and on the mode shape.
     """
-    model = load_vehicle(vehicle)
+    model = require_vehicle(vehicle)
     L = wheelbase_m(model)
     if L is None or L <= 0:
         return []

@@ -47,6 +47,7 @@ import numpy as np
 
 from roadvib.errors import AnalysisError, ParameterError
 from roadvib.limits import check_allocation
+from roadvib.profile import Profile
 from roadvib.results import concise_repr
 from roadvib.road.input_spectrum import (
     DEFAULT_BAND,
@@ -54,12 +55,11 @@ from roadvib.road.input_spectrum import (
     RoadSpectrum,
     TrackInputs,
     check_band,
-    road_spectrum,
+    spectrum_of,
     track_inputs,
 )
 from roadvib.vehicle import kernels
-from roadvib.vehicle.base import VehicleModel
-from roadvib.vehicle.library import load_vehicle
+from roadvib.vehicle.base import VehicleModel, require_vehicle
 
 __all__ = [
     "DEFAULT_POINTS_PER_DECADE",
@@ -330,10 +330,10 @@ class Response:
 
 # ---------------------------------------------------------------------------- compute
 def response(
-    road: Any,
+    vehicle: VehicleModel,
+    road: RoadSpectrum | Profile,
     speeds_m_s: float | Sequence[float] | np.ndarray,
     *,
-    vehicle: str | VehicleModel | None = None,
     outputs: Sequence[str] | None = None,
     band: tuple[float, float] = DEFAULT_BAND,
     points_per_decade: int = DEFAULT_POINTS_PER_DECADE,
@@ -346,13 +346,14 @@ def response(
 
     Parameters
     ----------
+    vehicle
+        The vehicle (:func:`roadvib.vehicle.load_vehicle` gives one from a name or a file).
     road
-        Road PSD source (see :func:`road_spectrum`): ISO 8608 class letter, ``(Gd(n0), w)``,
-        :class:`RoadSpectrum`, a measured spectrum or a :class:`~roadvib.profile.base.Profile`.
+        Road PSD (:class:`RoadSpectrum`: ``RoadSpectrum.iso_class("C")``, ``.power_law``,
+        ``.tabulated``, ``.from_psd``) or a :class:`~roadvib.profile.base.Profile` (its PSD by
+        :meth:`RoadSpectrum.from_profile`; measured cross-spectra for two wheel paths).
     speeds_m_s
         Speed or speeds, m/s (> 0).
-    vehicle
-        Built-in name, TOML path or model (default the paper's half car ``barbosa2012``).
     outputs
         Output names (default :func:`default_outputs`).
     band
@@ -391,11 +392,13 @@ def response(
 
     Examples
     --------
-    >>> r = response("C", 120 / 3.6)
+    >>> from roadvib.road.input_spectrum import RoadSpectrum
+    >>> from roadvib.vehicle import load_vehicle
+    >>> r = response(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("C"), 120 / 3.6)
     >>> round(r.rms_of("heave_acceleration"), 3) > 0
     True
     """
-    model = load_vehicle(vehicle)
+    model = require_vehicle(vehicle)
     v = np.atleast_1d(np.asarray(speeds_m_s, dtype=float))
     if v.ndim != 1 or np.any(~np.isfinite(v)) or np.any(v <= 0):
         raise ParameterError("speed", "speeds must be finite and > 0 m/s")
@@ -410,7 +413,7 @@ def response(
         spec = inputs.spectra[0]
         lo_s, hi_s = inputs.support
     else:
-        spec = road_spectrum(road, track=track, band=(n1, n2))
+        spec = spectrum_of(road, track=track)
         lo_s, hi_s = spec.support
     n1e, n2e = max(n1, lo_s), min(n2, hi_s)
     if not n1e < n2e:
@@ -505,11 +508,10 @@ def warn_if_wheel_lifts_off(outputs: Sequence[str], rms: Any, *,
             ModelValidityWarning, stacklevel=stacklevel)
 
 
-def _band_note(road: Any, band: tuple[float, float], highest: float) -> str:
+def _band_note(road: RoadSpectrum | Profile, band: tuple[float, float], highest: float) -> str:
     """A measured profile's note on the band edges it does not support ('' otherwise): the
     lowest frequency (two cycles per record) and the highest, ``highest`` (cycles/m, the
     Nyquist ``1/(2 dx)`` of the PSD estimate), to which the upper edge is clipped."""
-    from roadvib.profile import Profile
     from roadvib.road.input_spectrum import record_band_note
 
     if not isinstance(road, Profile):

@@ -44,7 +44,7 @@ from numba import njit
 from roadvib.errors import AnalysisError, ParameterError
 from roadvib.profile import Profile
 from roadvib.results import concise_repr
-from roadvib.vehicle.base import VehicleModel
+from roadvib.vehicle.base import VehicleModel, require_vehicle
 
 __all__ = ["TimeResponse", "discretize_foh", "quasi_static_state", "road_inputs", "simulate",
            "simulate_inputs"]
@@ -498,16 +498,17 @@ def road_inputs(model: VehicleModel, profile: Profile) -> tuple[np.ndarray, np.n
 
 
 def simulate(
-    model: VehicleModel,
+    vehicle: VehicleModel,
     profile: Profile,
     speed_m_s: float,
+    *,
     outputs: Sequence[str] = DEFAULT_OUTPUTS,
 ) -> TimeResponse:
-    """Drive ``model`` over ``profile`` at a constant speed.
+    """Drive ``vehicle`` over ``profile`` at a constant speed.
 
     Parameters
     ----------
-    model
+    vehicle
         Any vehicle model.
     profile
         The road; the model's inputs read the tracks of :meth:`VehicleModel.input_tracks`
@@ -535,10 +536,11 @@ def simulate(
     >>> from roadvib.vehicle import load_vehicle
     >>> x = np.arange(0, 200, 0.05)
     >>> road = Profile.from_arrays(0.01 * np.sin(2 * np.pi * x / 20), 0.05)
-    >>> r = simulate(load_vehicle("barbosa2012"), road, 20.0, ["heave"])
+    >>> r = simulate(load_vehicle("barbosa2012"), road, 20.0, outputs=["heave"])
     >>> r.values.shape[0], round(r.dt, 4)
     (1, 0.0025)
     """
+    model = require_vehicle(vehicle)
     V = float(speed_m_s)
     if not np.isfinite(V) or V <= 0:
         raise ParameterError("speed", f"speed must be finite and > 0 m/s, got {speed_m_s!r}")

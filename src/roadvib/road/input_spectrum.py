@@ -1,10 +1,13 @@
 """Road input of the spectral method: the road displacement PSD and, for vehicles whose
 wheels run on two tracks, the left/right cross-spectral model.
 
-Road sources (:func:`road_spectrum`): an ISO 8608 class (``RoadSpectrum.iso_class("C")``),
-a power law ``Gd(n0) (n/n0)^−w`` (``RoadSpectrum.power_law``), a tabulated PSD such as a
-measured profile's :class:`~roadvib.road.spectrum.SpatialSpectrum` (any object with arrays ``n``
-and ``gd``/``Gd``), or a :class:`~roadvib.profile.base.Profile` (its PSD is estimated first).
+Road sources, one constructor each: an ISO 8608 class (``RoadSpectrum.iso_class("C")``),
+a power law ``Gd(n0) (n/n0)^−w`` (``RoadSpectrum.power_law``), a table
+(``RoadSpectrum.tabulated``), a measured :class:`~roadvib.road.spectrum.SpatialSpectrum`
+(``RoadSpectrum.from_psd``) or a :class:`~roadvib.profile.base.Profile` (its PSD estimated by
+``RoadSpectrum.from_profile``). The response functions take a :class:`RoadSpectrum` or, where
+the measured tracks matter (two wheel paths, the record's band notes), the
+:class:`~roadvib.profile.base.Profile` itself.
 At speed ``V`` a PSD ``Gd(n)`` (m³, ``n`` in cycles/m) gives the one-sided temporal PSD
 ``S(f; V) = Gd(f/V)/V`` (m²/Hz).
 
@@ -40,7 +43,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
@@ -50,6 +53,9 @@ from roadvib.results import concise_repr
 from roadvib.standards import iso_8608
 from roadvib.vehicle.base import VehicleModel
 
+if TYPE_CHECKING:
+    from roadvib.road.spectrum import SpatialSpectrum
+
 __all__ = [
     "COHERENCE_MODELS",
     "DEFAULT_BAND",
@@ -57,7 +63,7 @@ __all__ = [
     "TrackInputs",
     "check_band",
     "record_band_note",
-    "road_spectrum",
+    "spectrum_of",
     "track_inputs",
 ]
 
@@ -102,8 +108,8 @@ class RoadSpectrum:
     """One-sided road displacement PSD ``Gd(n)`` in spatial frequency.
 
     Either a power law (``gd_n0``, ``waviness``) or a table (``n``, ``gd_table``). Use the
-    constructors :meth:`iso_class`, :meth:`power_law`, :meth:`tabulated` and
-    :meth:`from_spectrum`.
+    constructors :meth:`iso_class`, :meth:`power_law`, :meth:`tabulated`, :meth:`from_psd`
+    and :meth:`from_profile`.
 
     Attributes
     ----------
@@ -176,20 +182,26 @@ class RoadSpectrum:
         return cls(label, None, None, n_arr, g_arr, interpolation=interpolation)
 
     @classmethod
-    def from_spectrum(cls, spectrum: Any, *, track: int = 0) -> RoadSpectrum:
-        """From any object with arrays ``n`` (cycles/m) and ``gd`` or ``Gd`` (m³), such as
-        :class:`roadvib.road.spectrum.SpatialSpectrum`; for several tracks (2-D ``gd``), ``track``."""
-        n = getattr(spectrum, "n", None)
-        g = getattr(spectrum, "gd", None)
-        if g is None:
-            g = getattr(spectrum, "Gd", None)
-        if n is None or g is None:
-            raise ParameterError("road", "a spectrum needs arrays n (cycles/m) and gd (m^3)")
-        g = np.asarray(g, dtype=float)
+    def from_psd(cls, spectrum: SpatialSpectrum, *, track: int = 0) -> RoadSpectrum:
+        """A measured PSD (:func:`roadvib.road.spectrum.psd`), track ``track`` of its rows
+        (``n`` in cycles/m, ``gd`` in m³), tabulated."""
+        g = np.asarray(spectrum.gd, dtype=float)
         if g.ndim == 2:
             g = g[track]
-        label = str(getattr(spectrum, "name", "") or "measured PSD")
-        return cls.tabulated(np.asarray(n, dtype=float), g, label=label)
+        return cls.tabulated(np.asarray(spectrum.n, dtype=float), g, label=spectrum.name or "measured PSD")
+
+    @classmethod
+    def from_profile(cls, profile: Profile, *, track: int = 0) -> RoadSpectrum:
+        """The PSD of one profile track by :func:`roadvib.road.spectrum.record_psd` (the
+        whole record, pre-whitened), tabulated from two cycles per record (``2/L``) up and
+        interpolated linearly; the same for every band (a band only limits the integration)."""
+        from roadvib.road import spectrum as _spectrum
+
+        one = profile.select(track)
+        n, g = _spectrum.record_psd(one.elevation[0], one.dx)
+        keep = n >= 2.0 / (one.dx * (one.n_samples - 1)) * (1 - 1e-9)
+        return cls.tabulated(n[keep], g[keep], label=profile.name or "measured profile",
+                             interpolation="linear")
 
     @property
     def is_power_law(self) -> bool:
@@ -241,18 +253,23 @@ class RoadSpectrum:
     __repr__ = concise_repr
 
 
-def _profile_spectrum(profile: Profile, *, track: int, band: tuple[float, float]) -> RoadSpectrum:
-    """PSD of one profile track by :func:`roadvib.road.spectrum.record_psd` (the whole record,
-    pre-whitened), tabulated from two cycles per record (``2/L``) up; ``band`` does not
-    change the estimate (it only limits the integration)."""
-    from roadvib.road import spectrum as _spectrum
+def spectrum_of(road: RoadSpectrum | Profile, *, track: int = 0) -> RoadSpectrum:
+    """The PSD a response reads from its road: a :class:`RoadSpectrum` as is, a
+    :class:`~roadvib.profile.base.Profile`'s track ``track`` by :meth:`RoadSpectrum.from_profile`.
 
-    del band  # the estimate is the same for every band: RMS changes only by content
-    one = profile.select(track)
-    n, g = _spectrum.record_psd(one.elevation[0], one.dx)
-    keep = n >= 2.0 / (one.dx * (one.n_samples - 1)) * (1 - 1e-9)
-    return RoadSpectrum.tabulated(n[keep], g[keep], label=profile.name or "measured profile",
-                                  interpolation="linear")
+    Raises
+    ------
+    ParameterError
+        ``road`` is neither (build a spectrum with :meth:`RoadSpectrum.iso_class`,
+        :meth:`RoadSpectrum.power_law`, :meth:`RoadSpectrum.tabulated` or
+        :meth:`RoadSpectrum.from_psd`).
+    """
+    if isinstance(road, RoadSpectrum):
+        return road
+    if isinstance(road, Profile):
+        return RoadSpectrum.from_profile(road, track=track)
+    raise ParameterError("road", "expected a RoadSpectrum (RoadSpectrum.iso_class, .power_law, "
+                         f".tabulated, .from_psd) or a Profile, got {type(road).__name__}")
 
 
 def record_band_note(profile: Profile, band: tuple[float, float]) -> str:
@@ -265,31 +282,6 @@ def record_band_note(profile: Profile, band: tuple[float, float]) -> str:
         return (f"profile is {profile.length:g} m long: band starts at {lo:.3g} cycles/m "
                 f"(waves up to {1 / lo:.4g} m) instead of {band[0]:g} cycles/m")
     return ""
-
-
-def road_spectrum(road: Any, *, track: int = 0, band: tuple[float, float] = DEFAULT_BAND) -> RoadSpectrum:
-    """Turn a road description into a :class:`RoadSpectrum`.
-
-    Parameters
-    ----------
-    road
-        A :class:`RoadSpectrum`; an ISO 8608 class letter (``"C"``); a pair
-        ``(Gd(n0) in m³, waviness)``; a :class:`~roadvib.profile.base.Profile` (PSD estimated);
-        or a spectrum object with arrays ``n`` and ``gd``/``Gd``.
-    track
-        Track of a profile or multi-track spectrum to use.
-    band
-        Spatial band, cycles/m (sets the longest wavelength of a profile's PSD).
-    """
-    if isinstance(road, RoadSpectrum):
-        return road
-    if isinstance(road, str):
-        return RoadSpectrum.iso_class(road)
-    if isinstance(road, Profile):
-        return _profile_spectrum(road, track=track, band=band)
-    if isinstance(road, tuple | list) and len(road) == 2:
-        return RoadSpectrum.power_law(float(road[0]), float(road[1]))
-    return RoadSpectrum.from_spectrum(road, track=track)
 
 
 # ---------------------------------------------------------------------------- two tracks
@@ -379,7 +371,7 @@ def _model_gamma(coherence: str, width: float | None, waviness: float | None
 
 
 def track_inputs(
-    road: Any,
+    road: RoadSpectrum | Profile,
     model: VehicleModel,
     *,
     coherence: CoherenceModel | None = None,
@@ -392,8 +384,9 @@ def track_inputs(
     Parameters
     ----------
     road
-        As :func:`road_spectrum`; a :class:`~roadvib.profile.base.Profile` with >= 2 tracks gives
-        the measured spectra of tracks 0 and 1.
+        A :class:`RoadSpectrum` (both tracks have it) or a
+        :class:`~roadvib.profile.base.Profile` (with >= 2 tracks: the measured spectra of
+        tracks 0 and 1; else :func:`spectrum_of`).
     model
         The vehicle (inputs on tracks 0 and 1).
     coherence
@@ -441,7 +434,7 @@ def track_inputs(
         tts = _coh.two_track_spectrum(two, segment_length_m=sp.segment_length_m)
         return TrackInputs("measured", (spectra[0], spectra[1]), tts.coherence_function_at,
                            note=note)
-    spec = road_spectrum(road, track=track, band=band)
+    spec = spectrum_of(road, track=track)
     width = waviness = None
     if coherence == "isotropic":
         width = _coh.track_width_m(model) if track_width_m is None else float(track_width_m)

@@ -26,7 +26,7 @@ from roadvib.limits import check_allocation
 from roadvib.results import concise_repr, records_frame
 from roadvib.vehicle.frf import FRF, FRFKind
 
-__all__ = ["DERIVATIVE_SUFFIXES", "Mode", "OutputSpec", "SystemMatrices", "VehicleModel"]
+__all__ = ["DERIVATIVE_SUFFIXES", "Mode", "OutputSpec", "SystemMatrices", "VehicleModel", "require_vehicle"]
 
 G_ACCEL = 9.80665
 """Standard gravity, m/s² (for static loads)."""
@@ -404,3 +404,18 @@ class VehicleModel(ABC):
             H = H * (2 * np.pi * f) ** 2
             units = [f"({u})/s²" for u in units]
         return FRF(f, v, outputs, H, kind, tuple(units), self._name)
+
+
+def require_vehicle(vehicle: object) -> VehicleModel:
+    """``vehicle`` itself if it is a :class:`VehicleModel` (the check of every compute function).
+
+    Raises
+    ------
+    ParameterError
+        ``vehicle`` is something else, e.g. a name: names and TOML files are read by
+        :func:`roadvib.vehicle.load_vehicle`, in the CLI and :func:`roadvib.analyze`.
+    """
+    if not isinstance(vehicle, VehicleModel):
+        raise ParameterError("vehicle", "expected a VehicleModel (use roadvib.load_vehicle(name) to get one), "
+                             f"got {type(vehicle).__name__}")
+    return vehicle
