@@ -416,7 +416,10 @@ def tune(
 
     Examples
     --------
-    >>> p = TuningProblem("quarter_barbosa2012", "C", [20.0], travel_limit_m=0.1)
+    >>> from roadvib.road.input_spectrum import RoadSpectrum
+    >>> from roadvib.vehicle import load_vehicle
+    >>> p = TuningProblem(load_vehicle("quarter_barbosa2012"), RoadSpectrum.iso_class("C"), [20.0],
+    ...                   travel_limit_m=0.1)
     >>> r = tune(p, map_points=3)
     >>> r.optimum.objective[0] <= r.start.objective[0]
     True

@@ -55,7 +55,10 @@ def plot_design_map(
     --------
     >>> from roadvib.decisions.tuning import design_map
     >>> from roadvib.decisions.tuning_problem import TuningProblem
-    >>> p = TuningProblem("quarter_barbosa2012", "C", [20.0], travel_limit_m=0.1)
+    >>> from roadvib.road.input_spectrum import RoadSpectrum
+    >>> from roadvib.vehicle import load_vehicle
+    >>> p = TuningProblem(load_vehicle("quarter_barbosa2012"), RoadSpectrum.iso_class("C"), [20.0],
+    ...                   travel_limit_m=0.1)
     >>> ax = plot_design_map(design_map(p, points=5), p)  # doctest: +SKIP
     """
     if len(dmap.names) != 2:

@@ -1,8 +1,5 @@
-"""Registration of the full-car, truck and seated model types and their built-in examples.
-
-Importing this module (done by :mod:`roadvib.vehicle`) adds to ``MODEL_TYPES``:
-``full_car``, ``truck_2axle``, ``truck_3axle``, ``truck_3axle_walking_beam``, ``seated``;
-and to the built-ins:
+"""The built-in full cars, trucks and seated vehicles (factories listed by name in
+:data:`roadvib.vehicle.library.BUILTIN_VEHICLES`):
 
 ``fullcar_barbosa2012``
     The paper's half car (Barbosa 2012, Table 1, b = 1.0 m, c = 1.4 m) split into left
@@ -25,7 +22,6 @@ from typing import Any
 
 from roadvib.vehicle.base import VehicleModel
 from roadvib.vehicle.full import FullCar, FullCarParams
-from roadvib.vehicle.library import register_builtin, register_model
 from roadvib.vehicle.seat import SeatedVehicle, SeatParams
 from roadvib.vehicle.truck import (
     ThreeAxleTruck,
@@ -36,13 +32,19 @@ from roadvib.vehicle.truck import (
     WalkingBeamTruckParams,
 )
 
-__all__: list[str] = []
+__all__ = [
+    "barbosa2012_seat",
+    "fullcar_barbosa2012",
+    "fullcar_sedan",
+    "fullcar_sedan_seat",
+    "truck_2axle",
+    "truck_2axle_seat",
+    "truck_3axle",
+    "truck_3axle_walking_beam",
+]
 
-for _cls in (FullCar, TwoAxleTruck, ThreeAxleTruck, WalkingBeamTruck, SeatedVehicle):
-    register_model(_cls)
 
-
-def _fullcar_barbosa2012() -> VehicleModel:
+def fullcar_barbosa2012() -> VehicleModel:
     return FullCar(
         FullCarParams(
             body_mass_kg=750.0, pitch_inertia_kg_m2=360.0, roll_inertia_kg_m2=300.0,
@@ -57,7 +59,7 @@ def _fullcar_barbosa2012() -> VehicleModel:
     )
 
 
-def _fullcar_sedan() -> VehicleModel:
+def fullcar_sedan() -> VehicleModel:
     return FullCar(
         FullCarParams(
             body_mass_kg=1250.0, pitch_inertia_kg_m2=1800.0, roll_inertia_kg_m2=450.0,
@@ -73,7 +75,7 @@ def _fullcar_sedan() -> VehicleModel:
     )
 
 
-def _truck_2axle() -> VehicleModel:
+def truck_2axle() -> VehicleModel:
     return TwoAxleTruck(
         TwoAxleTruckParams(
             body_mass_kg=14000.0, pitch_inertia_kg_m2=60000.0,
@@ -88,7 +90,7 @@ def _truck_2axle() -> VehicleModel:
     )
 
 
-def _truck_3axle() -> VehicleModel:
+def truck_3axle() -> VehicleModel:
     return ThreeAxleTruck(
         ThreeAxleTruckParams(
             body_mass_kg=21000.0, pitch_inertia_kg_m2=120000.0,
@@ -105,7 +107,7 @@ def _truck_3axle() -> VehicleModel:
     )
 
 
-def _truck_3axle_walking_beam() -> VehicleModel:
+def truck_3axle_walking_beam() -> VehicleModel:
     return WalkingBeamTruck(
         WalkingBeamTruckParams(
             body_mass_kg=21000.0, pitch_inertia_kg_m2=120000.0,
@@ -125,21 +127,23 @@ def _seat(host: str, name: str, description: str, **kw: Any) -> VehicleModel:
     return SeatedVehicle(SeatParams(host=host, **kw), name=name, description=description)
 
 
-register_builtin("fullcar_barbosa2012", _fullcar_barbosa2012)
-register_builtin("fullcar_sedan", _fullcar_sedan)
-register_builtin("truck_2axle", _truck_2axle)
-register_builtin("truck_3axle", _truck_3axle)
-register_builtin("truck_3axle_walking_beam", _truck_3axle_walking_beam)
-register_builtin("barbosa2012_seat", lambda: _seat(
-    "barbosa2012", "barbosa2012_seat",
-    "barbosa2012 half car with a seat 0.2 m ahead of the CG and the Wan-Schimmels occupant",
-    seat_x_from_cg_m=0.2, seat_mass_kg=12.0, seat_stiffness_n_per_m=45000.0, seat_damping_n_s_per_m=700.0))
-register_builtin("fullcar_sedan_seat", lambda: _seat(
-    "fullcar_sedan", "fullcar_sedan_seat",
-    "fullcar_sedan with the driver seat (0.2 m ahead, 0.37 m left of the CG), Wan-Schimmels occupant",
-    seat_x_from_cg_m=0.2, seat_y_from_cg_m=0.37, seat_mass_kg=12.0, seat_stiffness_n_per_m=45000.0,
-    seat_damping_n_s_per_m=700.0))
-register_builtin("truck_2axle_seat", lambda: _seat(
-    "truck_2axle", "truck_2axle_seat",
-    "truck_2axle with a suspension driver seat above the front axle, Wan-Schimmels occupant",
-    seat_x_from_cg_m=2.7, seat_mass_kg=25.0, seat_stiffness_n_per_m=9000.0, seat_damping_n_s_per_m=650.0))
+def barbosa2012_seat() -> VehicleModel:
+    return _seat(
+        "barbosa2012", "barbosa2012_seat",
+        "barbosa2012 half car with a seat 0.2 m ahead of the CG and the Wan-Schimmels occupant",
+        seat_x_from_cg_m=0.2, seat_mass_kg=12.0, seat_stiffness_n_per_m=45000.0, seat_damping_n_s_per_m=700.0)
+
+
+def fullcar_sedan_seat() -> VehicleModel:
+    return _seat(
+        "fullcar_sedan", "fullcar_sedan_seat",
+        "fullcar_sedan with the driver seat (0.2 m ahead, 0.37 m left of the CG), Wan-Schimmels occupant",
+        seat_x_from_cg_m=0.2, seat_y_from_cg_m=0.37, seat_mass_kg=12.0, seat_stiffness_n_per_m=45000.0,
+        seat_damping_n_s_per_m=700.0)
+
+
+def truck_2axle_seat() -> VehicleModel:
+    return _seat(
+        "truck_2axle", "truck_2axle_seat",
+        "truck_2axle with a suspension driver seat above the front axle, Wan-Schimmels occupant",
+        seat_x_from_cg_m=2.7, seat_mass_kg=25.0, seat_stiffness_n_per_m=9000.0, seat_damping_n_s_per_m=650.0)

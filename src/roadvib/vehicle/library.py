@@ -25,10 +25,13 @@ import tomli_w
 
 from roadvib.errors import InputFileError, ParameterError, format_validation_error
 from roadvib.io.toml_file import read_toml
-from roadvib.vehicle import DEFAULT_VEHICLE
+from roadvib.vehicle import DEFAULT_VEHICLE, examples
 from roadvib.vehicle.base import VehicleModel
+from roadvib.vehicle.full import FullCar
 from roadvib.vehicle.half import HalfCar, HalfCarParams
 from roadvib.vehicle.quarter import QuarterCar, QuarterCarParams
+from roadvib.vehicle.seat import SeatedVehicle
+from roadvib.vehicle.truck import ThreeAxleTruck, TwoAxleTruck, WalkingBeamTruck
 
 __all__ = [
     "BUILTIN_VEHICLES",
@@ -36,31 +39,11 @@ __all__ = [
     "builtin_vehicle",
     "load_vehicle",
     "read_vehicle_toml",
-    "register_builtin",
-    "register_model",
     "vehicle_from_dict",
     "vehicle_to_dict",
     "vehicle_to_toml",
     "write_vehicle_toml",
 ]
-
-
-MODEL_TYPES: dict[str, type[VehicleModel]] = {"quarter_car": QuarterCar, "half_car": HalfCar}
-"""Model type name (the TOML ``model`` key) → class. Later models register here."""
-
-BUILTIN_VEHICLES: dict[str, Callable[[], VehicleModel]] = {}
-"""Built-in vehicle name → factory."""
-
-
-def register_model(cls: type[VehicleModel]) -> type[VehicleModel]:
-    """Register a vehicle model class under its ``model_type`` (usable as a decorator)."""
-    MODEL_TYPES[cls.model_type] = cls
-    return cls
-
-
-def register_builtin(name: str, factory: Callable[[], VehicleModel]) -> None:
-    """Register a built-in vehicle under ``name``."""
-    BUILTIN_VEHICLES[name] = factory
 
 
 def _barbosa2012() -> VehicleModel:
@@ -120,9 +103,27 @@ def _quarter_barbosa() -> VehicleModel:
     )
 
 
-register_builtin("barbosa2012", _barbosa2012)
-register_builtin("golden_car", _golden_car)
-register_builtin("quarter_barbosa2012", _quarter_barbosa)
+MODEL_TYPES: dict[str, type[VehicleModel]] = {
+    cls.model_type: cls
+    for cls in (QuarterCar, HalfCar, FullCar, TwoAxleTruck, ThreeAxleTruck, WalkingBeamTruck, SeatedVehicle)
+}
+"""Model type name (the TOML ``model`` key) → class: every model type (a new one is added here)."""
+
+BUILTIN_VEHICLES: dict[str, Callable[[], VehicleModel]] = {
+    "barbosa2012": _barbosa2012,
+    "golden_car": _golden_car,
+    "quarter_barbosa2012": _quarter_barbosa,
+    "fullcar_barbosa2012": examples.fullcar_barbosa2012,
+    "fullcar_sedan": examples.fullcar_sedan,
+    "truck_2axle": examples.truck_2axle,
+    "truck_3axle": examples.truck_3axle,
+    "truck_3axle_walking_beam": examples.truck_3axle_walking_beam,
+    "barbosa2012_seat": examples.barbosa2012_seat,
+    "fullcar_sedan_seat": examples.fullcar_sedan_seat,
+    "truck_2axle_seat": examples.truck_2axle_seat,
+}
+"""Built-in vehicle name → factory: every built-in (the quarter and half cars above, the
+full cars, trucks and seats of :mod:`roadvib.vehicle.examples`)."""
 
 
 def builtin_vehicle(name: str) -> VehicleModel:
@@ -210,7 +211,3 @@ def load_vehicle(spec: str | Path | VehicleModel | None = None) -> VehicleModel:
     if s.endswith(".toml") or Path(s).exists():
         return read_vehicle_toml(s)
     return builtin_vehicle(s)
-
-
-# the full car, trucks and seats register themselves here (they import this module)
-from roadvib.vehicle import examples as _examples  # noqa: E402, F401
