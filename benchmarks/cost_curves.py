@@ -31,6 +31,7 @@ from roadvib.profile import Profile
 from roadvib.profile.generate import iso8608_profile
 from roadvib.response.spectral import response
 from roadvib.road import roughness, spectrum
+from roadvib.vehicle import load_vehicle
 
 DX = 0.025
 SPEEDS = np.array([40.0, 80.0, 120.0]) / 3.6
@@ -51,7 +52,7 @@ def main(quick: bool = False) -> None:
     stages = {
         "IRI (100 m segments)": lambda p: roughness.iri_segments_array(p.elevation[0], DX, segment_length=100.0),
         "PSD (Welch)": lambda p: spectrum.psd(p),
-        "response (half car, 3 speeds)": lambda p: response(p, SPEEDS),
+        "response (half car, 3 speeds)": lambda p: response(load_vehicle("barbosa2012"), p, SPEEDS),
     }
     print(f"ISO 8608 class C profile at {DX * 1000:g} mm, {lengths_km[0]:g} to {lengths_km[-1]:g} km"
           f" ({n_max:,} samples at most); CPU time of one core, best of 3")

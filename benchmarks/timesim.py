@@ -58,9 +58,9 @@ def main(length_m: float = LENGTH_M) -> None:
     rng = np.random.default_rng(2012)
     n = int(length_m / DX_M) + 1 + int(np.ceil(car.input_offsets_m().max() / DX_M))
     road = Profile.from_arrays(np.cumsum(rng.normal(size=n)) * 2e-4, DX_M, name="random walk")
-    simulate(car, road, SPEED_M_S, OUTPUTS)  # compile / load the numba cache
+    simulate(car, road, SPEED_M_S, outputs=OUTPUTS)  # compile / load the numba cache
 
-    w_ours, t_ours, r = best_of(lambda: simulate(car, road, SPEED_M_S, OUTPUTS), 15)
+    w_ours, t_ours, r = best_of(lambda: simulate(car, road, SPEED_M_S, outputs=OUTPUTS), 15)
     steps = r.time_s.size
 
     # the parts: simulate_inputs (discretisation + modal form + stepping) and the stepping

@@ -12,6 +12,7 @@ from pathlib import Path
 import roadvib
 from roadvib.data import example_profile_path
 from roadvib.response.spectral import response
+from roadvib.road.input_spectrum import RoadSpectrum
 from roadvib.vehicle import load_vehicle
 
 
@@ -28,7 +29,7 @@ def main() -> None:
 
     # the same car on ISO 8608 class C at three speeds (spectral method)
     car = load_vehicle("barbosa2012")
-    r = response("C", [25.6 / 3.6, 86 / 3.6, 120 / 3.6], vehicle=car,
+    r = response(car, RoadSpectrum.iso_class("C"), [25.6 / 3.6, 86 / 3.6, 120 / 3.6],
                  outputs=["heave_acceleration", "pitch_acceleration"])
     for k, v in enumerate(r.speeds_m_s):
         print(f"class C at {v * 3.6:5.1f} km/h: heave {r.rms[0, k]:.3f} m/s², pitch {r.rms[1, k]:.3f} rad/s²")

@@ -18,6 +18,8 @@ import pytest
 
 import roadvib
 from roadvib.analysis import AnalysisResult
+from roadvib.road.input_spectrum import RoadSpectrum
+from roadvib.vehicle import load_vehicle
 
 # Public dataclasses that are not results: inputs, settings, parts of the report builder.
 NOT_RESULTS = {
@@ -88,7 +90,7 @@ def results(analysis: AnalysisResult) -> dict[str, Any]:
     prof = iso8608_profile(60.0, 0.05, iso_class="B", seed=4)
     dev = measurement.ChordDevice((-1.0, 1.0), (0.5, 0.5))
     rec = reconstruct.reconstruct(measurement.measure(prof, dev, seed=1), dev, max_wavelength=10.0)
-    problem = TuningProblem("barbosa2012", "C", [25.0], points_per_decade=40, travel_limit_m=0.05,
+    problem = TuningProblem(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("C"), [25.0], points_per_decade=40, travel_limit_m=0.05,
                             variables=["front_suspension_damping_n_s_per_m",
                                        "rear_suspension_damping_n_s_per_m"])
     tuned = tuning.tune(problem, map_points=3, pareto_points=3)
@@ -106,8 +108,8 @@ def results(analysis: AnalysisResult) -> dict[str, Any]:
         "Mode": r.modes[0], "FRF": r.frf["inertance"], "Response": r.response,
         "BandContributions": r.contributions, "CriticalSpeed": r.critical[0],
         "LocateResult": r.locate, "Section": r.locate.sections[0],
-        "AlongRoad": locate.response_along(r.profile, 20.0),
-        "ComfortAlong": locate.comfort_along(r.profile, 20.0),
+        "AlongRoad": locate.response_along(load_vehicle("barbosa2012"), r.profile, 20.0),
+        "ComfortAlong": locate.comfort_along(load_vehicle("barbosa2012"), r.profile, 20.0),
         "PlanResult": r.plan, "RepairEffect": r.plan.candidates[0], "RoadCondition": r.plan.before,
         "TwoTrackSpectrum": tts, "TimeResponse": timesim.simulate(r.vehicle, two.crop(0, 30.0), 20.0),
         "InverseFilter": rec.filter, "Reconstruction": rec,

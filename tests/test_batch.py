@@ -218,14 +218,17 @@ def test_response_rows_match_the_response_module(reference: Path) -> None:
     if resp.num_rows == 0:
         pytest.skip("roadvib.response.spectral not available")
     from roadvib.response import spectral as rmod
+    from roadvib.road.input_spectrum import RoadSpectrum
     from roadvib.road.spectrum import psd
+    from roadvib.vehicle import load_vehicle
 
     row = resp.slice(0, 1).to_pylist()[0]
     prof = read_profile(row["file"]).crop(row["start_m"], row["end_m"])
     sp = psd(prof, longest_wavelength=100.0, shortest_wavelength=0.1, tracks=[0, 1])
     k = ("left", "right").index(row["track"])
     speeds = load_config().speeds_m_s  # one call for all speeds, as the batch does
-    r = rmod.response(sp, speeds, vehicle=row["vehicle"], outputs=["heave_acceleration"],
+    r = rmod.response(load_vehicle(row["vehicle"]), RoadSpectrum.from_psd(sp, track=k), speeds,
+                      outputs=["heave_acceleration"],
                       track=k, band=(0.01, 10.0))
     iv = int(np.argmin(np.abs(np.array(speeds) * 3.6 - row["speed_km_per_h"])))
     assert row["heave_acc_rms_m_per_s2"] == pytest.approx(float(r.rms[0, iv]), rel=1e-12)

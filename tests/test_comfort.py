@@ -192,4 +192,4 @@ def test_seat_above_front_axle_equals_body_front_output() -> None:
 def test_time_comfort_needs_outputs() -> None:
     car = load_vehicle("barbosa2012")
     with pytest.raises(ParameterError, match="pitch_acceleration"):
-        time_comfort({"heave_acceleration": np.zeros(10)}, 100.0, car)
+        time_comfort(car, {"heave_acceleration": np.zeros(10)}, 100.0)

@@ -18,6 +18,7 @@ from roadvib.plot.decimate import minmax_decimate
 from roadvib.profile.generate import iso8608_profile, paper_undulating_road
 from roadvib.response.comfort import spectral_comfort
 from roadvib.response.spectral import response
+from roadvib.road.input_spectrum import RoadSpectrum
 from roadvib.standards.iso_2631_1 import axis_weight, weighting_magnitude
 from roadvib.vehicle import load_vehicle
 
@@ -40,10 +41,10 @@ def test_along_road_a_v_is_the_spectral_comfort_value():
     # a long seeded class C road: the along-road a_v (frequency-weighted axes) agrees with
     # the spectral vibration total value of the same car (an independent method)
     p = iso8608_profile(6000.0, 0.05, iso_class="C", seed=4, band=(0.01, None))
-    ca = comfort_along(p, 25.0, band=(0.01, 10.0))
+    ca = comfort_along(load_vehicle("barbosa2012"), p, 25.0, band=(0.01, 10.0))
     a_v = math.sqrt(float(np.mean(ca.a_v2)))
     f = np.linspace(0.25, 250.0, 20000)
-    sp = response("C", 25.0, band=(0.01, 10.0))
+    sp = response(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("C"), 25.0, band=(0.01, 10.0))
     c = spectral_comfort(load_vehicle(), f, 25.0, sp.road.temporal_psd(f, 25.0))
     assert a_v == pytest.approx(c["vibration_total_value_m_s2"], rel=0.06)
     assert ca.axes == ("z", "ry")
@@ -52,7 +53,7 @@ def test_along_road_a_v_is_the_spectral_comfort_value():
 
 
 def test_energy_average_relates_road_and_segments(demo_road):
-    c = road_condition(demo_road, [V120], segment_length_m=50.0)
+    c = road_condition(load_vehicle("barbosa2012"), demo_road, [V120], segment_length_m=50.0)
     rule = np.sqrt(np.sum(c.n_samples * c.a_v_m_s2[0] ** 2) / np.sum(c.n_samples))
     assert c.a_v_overall_m_s2[0] == pytest.approx(rule, rel=1e-12)
     by_length = np.sqrt(np.sum(c.lengths_m * c.a_v_m_s2[0] ** 2) / np.sum(c.lengths_m))
@@ -62,19 +63,19 @@ def test_energy_average_relates_road_and_segments(demo_road):
 
 def test_smooth_road_has_nothing_to_repair():
     p = iso8608_profile(1000.0, 0.05, iso_class="A", seed=1)
-    assert locate(p, V120).sections == ()
-    r = plan(p, [V120], segment_length_m=25.0, target=PlanTarget(window_segments=2))
+    assert locate(load_vehicle("barbosa2012"), p, V120).sections == ()
+    r = plan(load_vehicle("barbosa2012"), p, [V120], segment_length_m=25.0, target=PlanTarget(window_segments=2))
     assert r.met and r.repairs == () and r.note == ""
 
 
 def test_papers_undulation_found_and_plan_agrees(demo_road):
-    loc = locate(demo_road, V120, window_m=50.0, step_m=25.0)  # default criterion a_v <= 0.315
+    loc = locate(load_vehicle("barbosa2012"), demo_road, V120, window_m=50.0, step_m=25.0)  # default criterion a_v <= 0.315
     assert len(loc.sections) == 1
     s = loc.sections[0]
     assert 150 <= s.start_m and s.end_m <= 300 and s.rms["a_v"] > 0.25
     assert s.dominant_wavelength_m == pytest.approx(34.0, rel=0.15)
     tgt = PlanTarget(window_segments=2)
-    r = plan(demo_road, [V120], target=tgt, segment_length_m=25.0, located=loc)
+    r = plan(load_vehicle("barbosa2012"), demo_road, [V120], target=tgt, segment_length_m=25.0, located=loc)
     # locate's windows and the plan's windows are the same stretches, judged alike
     wv = tgt.window_values(r.before)[0]
     # (locate adds a last window flush with the road's end; the plan's last segment holds the last sample)
@@ -88,17 +89,17 @@ def test_papers_undulation_found_and_plan_agrees(demo_road):
 def test_unreachable_target_is_explained_and_not_forced(demo_road):
     # the class-A background alone exceeds 0.1 m/s² at 120 km/h: no repair brings a window
     # within it, so the plan repairs nothing and says why
-    r = plan(demo_road, [V120], target="av<=0.1", segment_length_m=50.0)
+    r = plan(load_vehicle("barbosa2012"), demo_road, [V120], target="av<=0.1", segment_length_m=50.0)
     assert not r.met
     assert r.repaired_length_m < 0.5 * demo_road.length
     assert r.note.startswith("Target av<=0.1") and "no candidate repair" in r.note
 
 
 def test_local_evaluation_equals_recomputing_the_road(demo_road):
-    ev = ConditionEvaluator(demo_road, [V120], segment_length_m=50.0)
+    ev = ConditionEvaluator(load_vehicle("barbosa2012"), demo_road, [V120], segment_length_m=50.0)
     for rep in (Repair(150.0, 260.0, "band", wavelength_band_m=(20.0, 60.0)), Repair(300.0, 400.0, "grind")):
         local = ev.with_changes([rep.change(demo_road)])
-        full = road_condition(rep.apply(demo_road), [V120], segment_length_m=50.0)
+        full = road_condition(load_vehicle("barbosa2012"), rep.apply(demo_road), [V120], segment_length_m=50.0)
         np.testing.assert_allclose(local.a_v_m_s2, full.a_v_m_s2, rtol=2e-3)
         np.testing.assert_allclose(local.rms_unweighted_m_s2, full.rms_unweighted_m_s2, rtol=2e-3)
         np.testing.assert_allclose(local.iri_m_per_km, full.iri_m_per_km, rtol=1e-6)

@@ -42,27 +42,27 @@ def test_critical_speeds_hit_filter_maxima():
         assert c.wavelength_m == pytest.approx(c.speed_m_s / c.frequency_hz, rel=1e-12)
     pitch0 = [c for c in cs if c.mode == "pitch" and c.filter == "pitch" and c.order == 0.5]
     assert pitch0[0].speed_m_s == pytest.approx(2 * L * model.modes()[1].undamped_hz)
-    assert critical_speeds("quarter_barbosa2012") == []
+    assert critical_speeds(load_vehicle("quarter_barbosa2012")) == []
 
 
 def test_wavelength_bands_sum_and_point_at_bounce():
-    r = response("A", V120, outputs=["heave_acceleration", "pitch_acceleration"])
+    r = response(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("A"), V120, outputs=["heave_acceleration", "pitch_acceleration"])
     bc = wavelength_contributions(r)
     np.testing.assert_allclose(bc.mean_square.sum(-1), r.mean_square[:, 0], rtol=1e-12)
     lam = dominant_wavelength(r, "heave_acceleration")
-    assert lam == pytest.approx(harmful_wavelengths(None, V120)[0]["wavelength_m"], rel=0.1)
+    assert lam == pytest.approx(harmful_wavelengths(load_vehicle("barbosa2012"), V120)[0]["wavelength_m"], rel=0.1)
 
 
 def test_undulating_road_spectrum_drives_first_body_mode(undulating_road):
     # the paper's finding: a class A road plus ~34 m undulation at 120 km/h — the 34 m band
     # carries most of the body heave acceleration, near the bounce mode's harmful wavelength
     prof = undulating_road(seed=1)
-    r = response(prof, V120, outputs=["heave_acceleration"], band=(0.01, 10.0))
+    r = response(load_vehicle("barbosa2012"), prof, V120, outputs=["heave_acceleration"], band=(0.01, 10.0))
     bc = wavelength_contributions(r)
     top = bc.ranked("heave_acceleration")[0]
     assert top["wavelength_min_m"] <= 34.0 <= top["wavelength_max_m"]
     assert top["fraction"] > 0.3
     assert dominant_wavelength(r, "heave_acceleration") == pytest.approx(34.0, rel=0.1)
     # without the undulation the same band holds far less
-    base = response(RoadSpectrum.iso_class("A"), V120, outputs=["heave_acceleration"])
+    base = response(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("A"), V120, outputs=["heave_acceleration"])
     assert r.rms_of("heave_acceleration") > 1.2 * base.rms_of("heave_acceleration")

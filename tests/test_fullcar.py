@@ -97,6 +97,6 @@ def test_time_simulation_two_track_agrees_with_spectral_rms():
     outs = ["heave_acceleration", "pitch_acceleration", "roll_acceleration",
             "front_left_suspension_travel", "rear_right_tyre_load_ratio"]
     ms = mean_square(car, spec, V, outs, dn=1.0 / (prof.n_samples * prof.dx))[:, 0]
-    sim = timesim.simulate(car, prof, V, outs).rms(skip_s=10.0)
+    sim = timesim.simulate(car, prof, V, outputs=outs).rms(skip_s=10.0)
     for i, o in enumerate(outs):
         assert sim[o] == pytest.approx(np.sqrt(ms[i]), rel=0.03), o

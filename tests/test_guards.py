@@ -14,7 +14,9 @@ from roadvib.errors import AnalysisError, InputFileError, ParameterError
 from roadvib.io import read_profile, write_profile
 from roadvib.profile import Profile
 from roadvib.profile.generate import iso8608_profile
+from roadvib.road.input_spectrum import RoadSpectrum
 from roadvib.road.plausibility import check_iri_sampling, likely_unit
+from roadvib.vehicle import load_vehicle
 
 REAL = Path(__file__).parent / "data" / "real"
 
@@ -403,9 +405,9 @@ def test_segment_default_on_a_short_profile_and_band_above_nyquist(
     assert main(["iri", str(f), "--format", "json"]) == 0
     assert len(json.loads(capsys.readouterr().out)["tracks"][0]["segments"]) == 1
     # an upper band edge above the Nyquist 1/(2 dx) = 5 cycles/m is clipped, with a note
-    r = response(read_profile(roads["ok"]), 25.0, band=(0.05, 1e6))
+    r = response(load_vehicle("barbosa2012"), read_profile(roads["ok"]), 25.0, band=(0.05, 1e6))
     assert r.band_cycles_per_m[1] <= 5.0 and "Nyquist" in r.note and "1e+06" in r.note
-    assert "Nyquist" not in response(read_profile(roads["ok"]), 25.0, band=(0.05, 5.0)).note
+    assert "Nyquist" not in response(load_vehicle("barbosa2012"), read_profile(roads["ok"]), 25.0, band=(0.05, 5.0)).note
 
 
 def test_tune_counts_refused() -> None:
@@ -471,18 +473,18 @@ def test_wheel_lift_off_warns_once_naming_the_output(capsys: pytest.CaptureFixtu
     # class C at 120 km/h: tyre load ratio RMS far below 1/3, no warning
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        r = response("C", 120 / 3.6, vehicle=car, outputs=["front_tyre_load_ratio"])
+        r = response(car, RoadSpectrum.iso_class("C"), 120 / 3.6, outputs=["front_tyre_load_ratio"])
     assert r.rms_of("front_tyre_load_ratio") < 1 / 3
     # class H (Gd 4^5 = 1024 x class C: RMS x 32) lifts the wheels
     with pytest.warns(ModelValidityWarning, match=r"front_tyre_load_ratio RMS [0-9.]+ above 1/3") as w:
-        rh = response("H", 120 / 3.6, vehicle=car, outputs=["front_tyre_load_ratio", "heave"])
+        rh = response(car, RoadSpectrum.iso_class("H"), 120 / 3.6, outputs=["front_tyre_load_ratio", "heave"])
     assert len(w) == 1 and rh.rms_of("front_tyre_load_ratio") > 1 / 3
     assert rh.rms_of("front_tyre_load_ratio") == pytest.approx(32 * r.rms_of("front_tyre_load_ratio"))
     # the time domain, on the real Belgian block, through the CLI: one warning line
     f = REAL / "opencrg-belgian-block" / "belgian_block.crg"
     # (RMS 1.37 / 1.86 over this 10 m cobbled surface: far above 1/3)
     with pytest.warns(ModelValidityWarning, match=r"rear_tyre_load_ratio RMS 1\.[0-9]+ above 1/3"):
-        simulate(car, read_profile(f), 120 / 3.6, ["front_tyre_load_ratio", "rear_tyre_load_ratio"])
+        simulate(car, read_profile(f), 120 / 3.6, outputs=["front_tyre_load_ratio", "rear_tyre_load_ratio"])
     with warnings.catch_warnings():
         warnings.simplefilter("always")
         assert main(["simulate", str(f), "--format", "json"], plain_warnings=True) == 0

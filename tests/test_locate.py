@@ -12,6 +12,7 @@ from roadvib.decisions.locate import locate, response_along
 from roadvib.errors import AnalysisError, ParameterError
 from roadvib.profile import Profile
 from roadvib.response.spectral import response
+from roadvib.road.input_spectrum import RoadSpectrum
 from roadvib.vehicle import load_vehicle
 
 V120 = 120 / 3.6
@@ -23,7 +24,7 @@ def test_sine_response_matches_frf():
     x = np.arange(int(2000 / dx)) * dx
     prof = Profile.from_arrays(a * np.sin(2 * np.pi * x / lam), dx)
     v = 25.0
-    al = response_along(prof, v, outputs=["heave_acceleration", "pitch"])
+    al = response_along(load_vehicle("barbosa2012"), prof, v, outputs=["heave_acceleration", "pitch"])
     h = load_vehicle().frf([v / lam], v, ["heave_acceleration", "pitch"]).values[:, 0, 0]
     mid = (al.chainage_m > 500) & (al.chainage_m < 1500)
     for i in range(2):
@@ -35,15 +36,15 @@ def test_along_road_rms_matches_spectral_rms(iso_road):
     # a long random road: the RMS of the filtered response agrees with the spectral method
     z = iso_road("C", 6000.0, 0.05, seed=11, n_min=0.01)
     prof = Profile.from_arrays(z, 0.05)
-    al = response_along(prof, 20.0, outputs=["heave_acceleration"], band=(0.01, 10.0))
-    sp = response("C", 20.0, outputs=["heave_acceleration"], band=(0.01, 10.0))
+    al = response_along(load_vehicle("barbosa2012"), prof, 20.0, outputs=["heave_acceleration"], band=(0.01, 10.0))
+    sp = response(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("C"), 20.0, outputs=["heave_acceleration"], band=(0.01, 10.0))
     assert np.sqrt(np.mean(al.values[0] ** 2)) == pytest.approx(sp.rms_of("heave_acceleration"), rel=0.05)
 
 
 def test_paper_undulating_road_top_section(undulating_road):
     # the undulation lifts the comfort value a_v from the class-A background (about 0.19 m/s²)
     # to 0.30–0.37 m/s²; an absolute threshold between the two finds it
-    res = locate(undulating_road(seed=1), V120, threshold_m_s2=0.25)
+    res = locate(load_vehicle("barbosa2012"), undulating_road(seed=1), V120, threshold_m_s2=0.25)
     assert res.sections
     top = res.sections[0]
     centre = 0.5 * (top.start_m + top.end_m)
@@ -63,7 +64,7 @@ def test_clean_sine_section_exact_location(iso_road):
     z = 0.1 * iso_road("A", 1000.0, dx, seed=5)
     x = np.arange(z.size) * dx
     z = z + np.where((x >= 200) & (x <= 302), 0.005 * np.sin(2 * np.pi * (x - 200) / 34.0), 0.0)
-    res = locate(Profile.from_arrays(z, dx), V120, threshold_m_s2=0.1)  # about half the peak a_v (0.19)
+    res = locate(load_vehicle("barbosa2012"), Profile.from_arrays(z, dx), V120, threshold_m_s2=0.1)  # about half the peak a_v (0.19)
     top = res.sections[0]
     assert 180 <= top.start_m <= 215 and 290 <= top.end_m <= 350
     assert len(res.sections) == 1
@@ -71,9 +72,9 @@ def test_clean_sine_section_exact_location(iso_road):
 
 def test_thresholds_and_json_layout(undulating_road):
     prof = undulating_road(seed=2)
-    strict = locate(prof, V120, relative_threshold=5.0)
+    strict = locate(load_vehicle("barbosa2012"), prof, V120, relative_threshold=5.0)
     assert strict.sections == ()
-    loose = locate(prof, V120, relative_threshold=1.0)
+    loose = locate(load_vehicle("barbosa2012"), prof, V120, relative_threshold=1.0)
     assert len(loose.sections) >= 1
     scores = [s.score for s in loose.sections]
     assert scores == sorted(scores, reverse=True)
@@ -81,11 +82,11 @@ def test_thresholds_and_json_layout(undulating_road):
     assert set(d) >= {"speed_m_s", "sections"}
     assert set(d["sections"][0]) >= {"start_m", "end_m", "dominant_wavelength_m", "rms", "score"}
     with pytest.raises(ParameterError):
-        locate(prof, V120, window_m=-1)
+        locate(load_vehicle("barbosa2012"), prof, V120, window_m=-1)
     with pytest.raises(ParameterError):
-        locate(prof, V120, focus="bogus")
+        locate(load_vehicle("barbosa2012"), prof, V120, focus="bogus")
     with pytest.raises(AnalysisError):
-        locate(prof.crop(0, 20), V120)
+        locate(load_vehicle("barbosa2012"), prof.crop(0, 20), V120)
 
 
 def test_cli_locate_and_response(tmp_path, capsys, undulating_road):
@@ -148,9 +149,9 @@ def test_comfort_along_energy_average_matches_time_domain(road):
     model = load_vehicle()
     for kmh in (40, 80, 120):
         v = kmh / 3.6
-        ca = comfort_along(prof, v)
+        ca = comfort_along(load_vehicle("barbosa2012"), prof, v)
         along = float(np.sqrt(np.mean(ca.a_v2[ca.chainage_m >= skip])))
-        r = simulate(model, _refined(prof, 160.0, v), v, comfort_outputs(model))
+        r = simulate(model, _refined(prof, 160.0, v), v, outputs=comfort_outputs(model))
         hist = {o: h[r.distance_m >= skip] for o, h in r.histories().items()}
-        ref = time_comfort(hist, 1.0 / r.dt, model)["vibration_total_value_m_s2"]
+        ref = time_comfort(model, hist, 1.0 / r.dt)["vibration_total_value_m_s2"]
         assert along == pytest.approx(ref, rel=0.03), kmh

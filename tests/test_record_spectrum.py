@@ -42,12 +42,12 @@ def test_linear_interpolation_keeps_the_power_of_a_periodogram(car) -> None:
     z -= z[0] + (z[-1] - z[0]) * np.arange(n_per + 1) / n_per  # periodic: z[0] = z[-1]
     three = Profile.from_arrays(np.r_[z[:-1], z[:-1], z], dx)
     v = 25.0
-    r = simulate(car, three, v, OUTS)
+    r = simulate(car, three, v, outputs=OUTS)
     last = r.distance_m >= 2 * n_per * dx - 1e-9
     circ = np.sqrt(np.mean(r.values[:, last] ** 2, axis=1))
     n, g = spectrum.record_psd(z, dx, taper=0.0)
     lin = RoadSpectrum.tabulated(n[1:], g[1:], interpolation="linear")
-    s = response(lin, v, vehicle=car, band=(n[1], 5.0), outputs=OUTS).rms[:, 0]
+    s = response(car, lin, v, band=(n[1], 5.0), outputs=OUTS).rms[:, 0]
     np.testing.assert_allclose(s, circ, rtol=0.01)
 
 
@@ -83,10 +83,10 @@ def test_welch_segments_cover_the_whole_profile(sorel: Profile) -> None:
 @pytest.mark.parametrize("kmh", [40, 80, 120])
 def test_sorel_spectral_agrees_with_time_domain_default(sorel: Profile, car, kmh: float) -> None:
     v = kmh / 3.6
-    t = simulate(car, sorel, v, OUTS).rms()  # the default start: no skip needed
+    t = simulate(car, sorel, v, outputs=OUTS).rms()  # the default start: no skip needed
     ref = None
     for band in BANDS:
-        r = response(sorel, v, vehicle=car, band=band, outputs=OUTS)
+        r = response(car, sorel, v, band=band, outputs=OUTS)
         heave, pitch = r.rms[:, 0]
         # measured: heave -3.1 / +1.0 / -3.0 %, pitch +2.5 / +1.2 / +0.1 % at 40 / 80 / 120 km/h
         assert heave == pytest.approx(t["heave_acceleration"], rel=0.05)
@@ -97,7 +97,7 @@ def test_sorel_spectral_agrees_with_time_domain_default(sorel: Profile, car, kmh
 
 
 def test_sorel_band_below_the_record_is_said(sorel: Profile, car) -> None:
-    r = response(sorel, 22.0, vehicle=car, band=(0.001, 10.0), outputs=OUTS)
+    r = response(car, sorel, 22.0, band=(0.001, 10.0), outputs=OUTS)
     assert r.band_cycles_per_m[0] == pytest.approx(2 / sorel.length)
     assert "544 m long" in r.note
 
@@ -107,14 +107,14 @@ def test_long_seeded_roads_agree_with_time_domain(car, seed: int) -> None:
     p = iso8608_profile(2000.0, 0.05, iso_class="C", seed=seed)
     for kmh in (40, 80, 120):
         v = kmh / 3.6
-        t = simulate(car, p, v, OUTS).rms()
+        t = simulate(car, p, v, outputs=OUTS).rms()
         for band in BANDS:
-            r = response(p, v, vehicle=car, band=band, outputs=OUTS)
+            r = response(car, p, v, band=band, outputs=OUTS)
             np.testing.assert_allclose(r.rms[:, 0], [t[o] for o in OUTS], rtol=0.05)
 
 
 def test_time_domain_start_has_no_jolt(sorel: Profile, car) -> None:
     # the first 20 m hardly change the RMS (a car started at rest added 17 % at 80 km/h)
-    r = simulate(car, sorel, 80 / 3.6, OUTS)
+    r = simulate(car, sorel, 80 / 3.6, outputs=OUTS)
     a, b = r.rms(), r.rms(skip_m=20.0)
     assert a["heave_acceleration"] == pytest.approx(b["heave_acceleration"], rel=0.03)

@@ -13,6 +13,7 @@ from roadvib.errors import ParameterError
 from roadvib.profile.generate import iso8608_profile, paper_undulating_road
 from roadvib.road.spectrum import psd
 from roadvib.standards import iso_8608
+from roadvib.vehicle import load_vehicle
 
 V120 = 120 / 3.6
 
@@ -24,7 +25,7 @@ def paper_road():
 
 @pytest.fixture(scope="module")
 def paper_before(paper_road):
-    return road_condition(paper_road, [V120])
+    return road_condition(load_vehicle("barbosa2012"), paper_road, [V120])
 
 
 @pytest.mark.parametrize("method", ["band", "class", "grind"])
@@ -53,7 +54,7 @@ def test_band_repair_removes_34m_peak_and_excess_response(paper_road, paper_befo
     assert g_a[i] < class_a                 # ... and is gone after the repair
     # excess response at 120 km/h: the segments over the undulation fall to the background
     aw_b = paper_before.a_w_m_s2[0]
-    aw_a = road_condition(q, [V120]).a_w_m_s2[0]
+    aw_a = road_condition(load_vehicle("barbosa2012"), q, [V120]).a_w_m_s2[0]
     background = max(aw_b[0], aw_b[-1])
     assert aw_b[1:4].max() > 1.4 * background
     assert aw_a[1:4].max() < 1.1 * background
@@ -82,8 +83,8 @@ def test_resurfacing_brings_a_rough_section_to_its_class():
 
 def test_plan_meets_comfort_target_with_least_length(paper_road, paper_before):
     assert paper_before.a_w_m_s2.max() > 0.2
-    greedy = plan(paper_road, [V120], target="aw<=0.2")
-    exact = plan(paper_road, [V120], target="aw<=0.2", strategy="exact")
+    greedy = plan(load_vehicle("barbosa2012"), paper_road, [V120], target="aw<=0.2")
+    exact = plan(load_vehicle("barbosa2012"), paper_road, [V120], target="aw<=0.2", strategy="exact")
     for r in (greedy, exact):
         assert r.met
         assert r.after.a_w_m_s2.max() <= 0.2
@@ -100,10 +101,10 @@ def test_plan_meets_comfort_target_with_least_length(paper_road, paper_before):
 
 def test_plan_meets_mean_iri_target():
     p = iso8608_profile(300.0, 0.1, iso_class="C", seed=2)
-    before = road_condition(p, [V120])
+    before = road_condition(load_vehicle("barbosa2012"), p, [V120])
     goal = 0.8 * before.mean_iri
     cands = [Repair(a, a + 100.0, "class", iso_class="A", taper_m=5.0) for a in (0.0, 100.0, 200.0)]
-    r = plan(p, [V120], target=f"iri<={goal}", candidates=cands, cost_per_m=10.0)
+    r = plan(load_vehicle("barbosa2012"), p, [V120], target=f"iri<={goal}", candidates=cands, cost_per_m=10.0)
     assert r.met and r.after.mean_iri <= goal
     assert r.cost == pytest.approx(10.0 * r.repaired_length_m)
     assert r.repaired_length_m < 300.0

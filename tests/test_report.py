@@ -16,6 +16,7 @@ from roadvib.cli import main
 from roadvib.data import example_profile_path
 from roadvib.io import read_profile
 from roadvib.road import roughness
+from roadvib.vehicle import load_vehicle
 
 
 @pytest.fixture(scope="module")
@@ -271,7 +272,7 @@ def test_plan_table_shows_the_windows_the_target_judges(report_dir):
     rows = rows["rows"] if isinstance(rows, dict) else rows
     data = json.loads((report_dir / "results.json").read_text())
     p = read_profile(example_profile_path())
-    loc = locate(p, data["summary"]["speed_m_s"], window_m=50.0, step_m=25.0)
+    loc = locate(load_vehicle("barbosa2012"), p, data["summary"]["speed_m_s"], window_m=50.0, step_m=25.0)
     # (the last window: locate's ends flush with the road, the plan's holds the short last half window)
     assert len(rows) == loc.window_start_m.size
     assert [r["start_m"] for r in rows[:-1]] == pytest.approx(list(loc.window_start_m[:-1]))

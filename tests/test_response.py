@@ -10,7 +10,7 @@ from roadvib.errors import AnalysisError, ParameterError
 from roadvib.response.spectral import response
 from roadvib.road.input_spectrum import RoadSpectrum
 from roadvib.standards import iso_8608
-from roadvib.vehicle import QuarterCar, QuarterCarParams
+from roadvib.vehicle import QuarterCar, QuarterCarParams, load_vehicle
 
 M, K, C = 400.0, 20000.0, 1500.0
 
@@ -27,7 +27,7 @@ def test_white_velocity_road_closed_form():
     # For T = (k + icω)/(k − mω² + icω), ∫_0^∞ |T|² df = (k m + c²)/(4 c m)   (Newland's I2 integral),
     # so E[ż²] = 4π² Gd(n0) n0² V (k m + c²)/(4 c m) over all frequencies.
     g0, v = 64e-6, 20.0
-    r = response((g0, 2.0), v, vehicle=sdof_car(), outputs=["heave_velocity", "wheel"],
+    r = response(sdof_car(), RoadSpectrum.power_law(g0, 2.0), v, outputs=["heave_velocity", "wheel"],
                  band=(1e-5, 1e3))
     sv = 4 * np.pi**2 * g0 * iso_8608.N0**2 * v
     expect = sv * (K * M + C**2) / (4 * C * M)
@@ -39,7 +39,7 @@ def test_white_velocity_road_closed_form():
 
 def test_displacement_against_direct_quadrature():
     g0, v, band = 256e-6, 25.0, (0.01, 10.0)
-    r = response((g0, 2.5), v, vehicle=sdof_car(), outputs=["heave", "heave_acceleration"], band=band)
+    r = response(sdof_car(), RoadSpectrum.power_law(g0, 2.5), v, outputs=["heave", "heave_acceleration"], band=band)
 
     def T2(f):
         w = 2 * np.pi * f
@@ -58,17 +58,17 @@ def test_displacement_against_direct_quadrature():
 
 @pytest.mark.filterwarnings("ignore::roadvib.response.spectral.ModelValidityWarning")  # class E lifts wheels
 def test_rms_scales_as_sqrt_gd_n0_exactly():
-    ra = response("A", 120 / 3.6)
+    ra = response(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("A"), 120 / 3.6)
     for k, c in enumerate("BCDE", start=1):
-        rc = response(c, 120 / 3.6)
+        rc = response(load_vehicle("barbosa2012"), RoadSpectrum.iso_class(c), 120 / 3.6)
         np.testing.assert_allclose(rc.rms / ra.rms, 2.0**k, rtol=1e-12)
 
 
 def test_sweep_equals_single_speed_calls():
     speeds = np.array([20.0, 55.0, 86.0, 140.0]) / 3.6
-    sweep = response("C", speeds)
+    sweep = response(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("C"), speeds)
     for k, s in enumerate(speeds):
-        single = response("C", s)
+        single = response(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("C"), s)
         np.testing.assert_allclose(sweep.rms[:, k], single.rms[:, 0], rtol=1e-6)
     # the RMS from weighted_power equals Σ psd · weights
     np.testing.assert_allclose(np.sqrt((sweep.psd * sweep.weights).sum(-1)), sweep.rms, rtol=1e-10)
@@ -77,7 +77,7 @@ def test_sweep_equals_single_speed_calls():
 def test_low_frequency_limits():
     # wavelengths of 5–10 km: the body follows the road, pitch = road slope (H_θ → iω/V)
     band = (1e-4, 2e-4)
-    r = response("C", 30.0, outputs=["heave", "pitch"], band=band)
+    r = response(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("C"), 30.0, outputs=["heave", "pitch"], band=band)
     spec = RoadSpectrum.iso_class("C")
     assert r.rms_of("heave") ** 2 == pytest.approx(spec.mean_square(band), rel=1e-3)
     n = np.geomspace(*band, 4001)
@@ -86,9 +86,9 @@ def test_low_frequency_limits():
 
 
 def test_grid_convergence():
-    coarse = response("C", 120 / 3.6, points_per_decade=250)
-    default = response("C", 120 / 3.6)
-    fine = response("C", 120 / 3.6, points_per_decade=8000)
+    coarse = response(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("C"), 120 / 3.6, points_per_decade=250)
+    default = response(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("C"), 120 / 3.6)
+    fine = response(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("C"), 120 / 3.6, points_per_decade=8000)
     np.testing.assert_allclose(default.rms, fine.rms, rtol=5e-6)
     np.testing.assert_allclose(coarse.rms, fine.rms, rtol=1e-4)
 
@@ -96,13 +96,13 @@ def test_grid_convergence():
 def test_tabulated_power_law_equals_analytic():
     n = np.geomspace(0.005, 20, 60)
     tab = RoadSpectrum.tabulated(n, iso_8608.gd(n, 256e-6))
-    a = response(tab, 25.0)
-    b = response("C", 25.0)
+    a = response(load_vehicle("barbosa2012"), tab, 25.0)
+    b = response(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("C"), 25.0)
     np.testing.assert_allclose(a.rms, b.rms, rtol=1e-9)
 
 
 def test_band_contributions_sum_to_total():
-    r = response("B", [15.0, 30.0])
+    r = response(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("B"), [15.0, 30.0])
     _, contrib = r.band_mean_square()
     np.testing.assert_allclose(contrib.sum(-1), r.mean_square, rtol=1e-12)
 
@@ -113,12 +113,12 @@ def test_measured_profile_psd_route():
 
     z = np.cumsum(rng.normal(size=20000)) * 1e-3 * np.sqrt(0.05)  # random walk: w = 2
     prof = Profile.from_arrays(z, 0.05, name="walk")
-    r = response(prof, 20.0, outputs=["heave_acceleration"], band=(0.01, 5.0))
+    r = response(load_vehicle("barbosa2012"), prof, 20.0, outputs=["heave_acceleration"], band=(0.01, 5.0))
     assert r.rms.shape == (1, 1) and np.isfinite(r.rms).all() and r.rms[0, 0] > 0
 
 
 def test_result_object_frozen_and_exports():
-    r = response("C", 120 / 3.6, outputs=["heave_acceleration", "pitch_acceleration"])
+    r = response(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("C"), 120 / 3.6, outputs=["heave_acceleration", "pitch_acceleration"])
     with pytest.raises(ValueError):
         r.rms[0, 0] = 1.0
     d = r.to_dict()
@@ -131,11 +131,11 @@ def test_result_object_frozen_and_exports():
 
 def test_errors():
     with pytest.raises(ParameterError):
-        response("C", -1.0)
+        response(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("C"), -1.0)
     with pytest.raises(ParameterError):
-        response("C", 10.0, band=(1.0, 0.1))
+        response(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("C"), 10.0, band=(1.0, 0.1))
     with pytest.raises(ParameterError):
-        response("Z", 10.0)
+        response(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("Z"), 10.0)
     tab = RoadSpectrum.tabulated([0.5, 1.0], [1e-6, 1e-6])
     with pytest.raises(AnalysisError):
-        response(tab, 10.0, band=(0.01, 0.1))
+        response(load_vehicle("barbosa2012"), tab, 10.0, band=(0.01, 0.1))

@@ -9,17 +9,18 @@ matplotlib.use("Agg")
 from roadvib.decisions.locate import locate
 from roadvib.plot.response import plot_locate, plot_response_psd, plot_rms_vs_speed
 from roadvib.response.spectral import response
+from roadvib.road.input_spectrum import RoadSpectrum
 from roadvib.vehicle import load_vehicle
 
 
 def test_plots_return_axes(undulating_road):
     import matplotlib.pyplot as plt
 
-    r = response("A", [20.0, 33.3], outputs=["heave_acceleration", "pitch_acceleration"])
+    r = response(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("A"), [20.0, 33.3], outputs=["heave_acceleration", "pitch_acceleration"])
     ax = plot_response_psd(r, speed_index=1, modes=load_vehicle().modes())
     assert ax.get_xscale() == "log"
     assert len(plot_rms_vs_speed(r).lines) == 1
-    ax3 = plot_locate(locate(undulating_road(seed=1), 33.3))
+    ax3 = plot_locate(locate(load_vehicle("barbosa2012"), undulating_road(seed=1), 33.3))
     assert ax3.get_xlabel() == "chainage (m)"
     plt.close("all")
 
@@ -32,7 +33,7 @@ def test_response_psd_plot_comfort_band_units_and_resolution():
     from roadvib.errors import ParameterError
 
     car = load_vehicle()
-    r = response("A", [33.3], vehicle=car, outputs=["heave_acceleration", "pitch_acceleration"])
+    r = response(car, RoadSpectrum.iso_class("A"), [33.3], outputs=["heave_acceleration", "pitch_acceleration"])
     ax = plot_response_psd(r, ["heave_acceleration"], modes=car.modes())
     assert ax.get_ylabel() == "Heave acceleration PSD ((m/s²)²/Hz)"
     assert ax.get_xlabel() == "Frequency (Hz)"
@@ -59,7 +60,7 @@ def test_roundoff_not_drawn():
 
     from roadvib.plot.response import ROUNDOFF
 
-    r = response("C", [25.0], vehicle="fullcar_sedan", outputs=["roll_acceleration", "heave_acceleration"],
+    r = response(load_vehicle("fullcar_sedan"), RoadSpectrum.iso_class("C"), [25.0], outputs=["roll_acceleration", "heave_acceleration"],
                  coherence="identical")
     ax = plot_response_psd(r, ["roll_acceleration"])
     y = ax.lines[0].get_ydata()

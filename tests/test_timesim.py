@@ -53,7 +53,7 @@ def test_agrees_with_lsim_sample_by_sample(car) -> None:
     outs = [o for o in OUTS if o in car.output_names()] or ["heave", "heave_acceleration", "tyre_force"]
     if car.model_type == "quarter_car":
         outs = ["heave", "heave_acceleration", "wheel_velocity", "tyre_force"]
-    r = simulate(car, road, 15.0, outs)
+    r = simulate(car, road, 15.0, outputs=outs)
     _x, u = road_inputs(car, road)
     A, B, C, D = car.state_space(outs)
     m = u.shape[1]
@@ -78,7 +78,7 @@ def test_agrees_with_solve_ivp_on_a_short_piece() -> None:
     road = _short_road(n=400, dx=0.05, seed=5)
     V = 20.0
     outs = ["heave", "pitch", "front_unsprung_velocity", "heave_acceleration"]
-    r = simulate(car, road, V, outs)
+    r = simulate(car, road, V, outputs=outs)
     _, u = road_inputs(car, road)
     A, B, C, D = car.state_space(outs)
     m = u.shape[1]
@@ -108,7 +108,7 @@ def test_sinusoidal_road_steady_state_matches_frf(wavelength: float) -> None:
     x = np.arange(0.0, L, dx)
     road = Profile.from_arrays(a * np.sin(2 * np.pi * x / wavelength), dx)
     outs = ["heave", "pitch", "heave_acceleration", "front_suspension_travel"]
-    r = simulate(car, road, V, outs)
+    r = simulate(car, road, V, outputs=outs)
     f = V / wavelength
     H = car.frf([f], V, outs).values[:, 0, 0]
     tail = r.time_s >= r.time_s[-1] - 20 * wavelength / V
@@ -130,7 +130,7 @@ def test_random_road_rms_matches_spectral_within_3_percent() -> None:
     road = iso8608_profile(3000.0, dx, gd_n0=gd, band=band, seed=2012)
     outs = ["heave_acceleration", "pitch_acceleration", "front_suspension_travel", "front_tyre_force",
             "body_rear"]
-    r = simulate(car, road, V, outs)
+    r = simulate(car, road, V, outputs=outs)
     skip = 200.0  # m of initial transient
     rms_t = r.rms(skip_m=skip)
     n = np.geomspace(band[0], band[1], 40001)
@@ -143,8 +143,8 @@ def test_random_road_rms_matches_spectral_within_3_percent() -> None:
     # the same for ISO 2631-1 weighted comfort (time vs spectral)
     S = G / V
     spec = spectral_comfort(car, f, V, S)
-    hist = simulate(car, road, V, ["heave_acceleration", "pitch_acceleration"]).histories(skip_m=skip)
-    tim = time_comfort(hist, 1.0 / r.dt, car)
+    hist = simulate(car, road, V, outputs=["heave_acceleration", "pitch_acceleration"]).histories(skip_m=skip)
+    tim = time_comfort(car, hist, 1.0 / r.dt)
     assert tim["a_w_m_s2"] == pytest.approx(spec["a_w_m_s2"], rel=0.03)
     assert tim["points"]["cg"]["axes"]["ry"]["a_w"] == pytest.approx(
         spec["points"]["cg"]["axes"]["ry"]["a_w"], rel=0.03)
@@ -153,7 +153,7 @@ def test_random_road_rms_matches_spectral_within_3_percent() -> None:
 def test_initial_state_is_static_equilibrium_on_a_flat_offset_road() -> None:
     car = load_vehicle("barbosa2012")
     road = Profile.from_arrays(np.full(2000, 0.07), 0.01)
-    r = simulate(car, road, 10.0, ["heave", "pitch", "front_unsprung", "heave_acceleration"])
+    r = simulate(car, road, 10.0, outputs=["heave", "pitch", "front_unsprung", "heave_acceleration"])
     np.testing.assert_allclose(r["heave"], 0.07, rtol=1e-12)
     np.testing.assert_allclose(r["front_unsprung"], 0.07, rtol=1e-12)
     np.testing.assert_allclose(r["pitch"], 0.0, atol=1e-14)
@@ -177,7 +177,7 @@ def test_rear_wheel_reads_the_road_L_behind_and_start_when_all_axles_on() -> Non
 def test_result_object() -> None:
     car = load_vehicle("barbosa2012")
     road = _short_road(n=3000, dx=0.01)
-    r = simulate(car, road, 20.0, ["heave_acceleration", "pitch"])
+    r = simulate(car, road, 20.0, outputs=["heave_acceleration", "pitch"])
     assert r.values.shape == (2, r.time_s.size) and r.units == ("m/s²", "rad")
     assert r.dt == pytest.approx(0.01 / 20.0)
     rms = r.rms(skip_s=0.5)
@@ -203,7 +203,7 @@ def test_errors() -> None:
     with pytest.raises(ParameterError, match="speed"):
         simulate(car, road, 0.0)
     with pytest.raises(ParameterError, match="unknown output"):
-        simulate(car, road, 10.0, ["nope"])
+        simulate(car, road, 10.0, outputs=["nope"])
 
 
 def test_start_state_rule() -> None:

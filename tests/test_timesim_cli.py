@@ -33,7 +33,7 @@ def test_json_rms_and_comfort(road_csv: Path, capsys: pytest.CaptureFixture[str]
     assert "pitch" in d["rms"] and "histories" not in d
     # the same numbers as the library
     car = load_vehicle("barbosa2012")
-    r = simulate(car, read_profile(road_csv).detrend("linear"), 20.0, ["heave_acceleration", "pitch"])
+    r = simulate(car, read_profile(road_csv).detrend("linear"), 20.0, outputs=["heave_acceleration", "pitch"])
     for o in ("heave_acceleration", "pitch"):
         assert d["rms"][o] == pytest.approx(r.rms(skip_m=20.0)[o], rel=1e-6)
     c = d["comfort"]

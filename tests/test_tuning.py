@@ -78,7 +78,7 @@ def test_travel_constraint_active_gives_closed_form_bound():
 
 @pytest.fixture(scope="module")
 def half_problem() -> TuningProblem:
-    return TuningProblem("barbosa2012", ["C", "B"], np.array([60.0, 120.0]) / 3.6, road_weights=[1, 3],
+    return TuningProblem(load_vehicle("barbosa2012"), [RoadSpectrum.iso_class("C"), RoadSpectrum.iso_class("B")], np.array([60.0, 120.0]) / 3.6, road_weights=[1, 3],
                          variables=["front_suspension_damping_n_s_per_m", "rear_suspension_damping_n_s_per_m"],
                          travel_limit_m=0.05, tyre_load_limit=0.25, points_per_decade=60)
 
@@ -107,7 +107,7 @@ def test_weighting_matches_response_and_comfort(half_problem):
     """J for one road and speed equals roadvib.response.comfort's spectral a_w at the CG."""
     from roadvib.response.comfort import spectral_comfort
 
-    p = TuningProblem("barbosa2012", "C", [25.0], points_per_decade=200)
+    p = TuningProblem(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("C"), [25.0], points_per_decade=200)
     aw = p.evaluate(p.start).comfort[0, 0, 0]
     f = np.geomspace(0.25, 250.0, 6000)
     ref = spectral_comfort(load_vehicle("barbosa2012"), f, 25.0, RoadSpectrum.iso_class("C").temporal_psd(f, 25.0))
@@ -149,8 +149,8 @@ def test_tuned_vehicle_toml_round_trip(tmp_path, half_problem):
 
 def test_bad_inputs():
     with pytest.raises(ParameterError):
-        TuningProblem("barbosa2012", "C", [20.0], bounds={"body_mass_kg": (1.0, 2.0)})
+        TuningProblem(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("C"), [20.0], bounds={"body_mass_kg": (1.0, 2.0)})
     with pytest.raises(ParameterError):
-        TuningProblem("barbosa2012", "C", [20.0], bounds={"front_suspension_damping_n_s_per_m": (3.0, 2.0)})
+        TuningProblem(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("C"), [20.0], bounds={"front_suspension_damping_n_s_per_m": (3.0, 2.0)})
     with pytest.raises(ParameterError):
-        TuningProblem("barbosa2012", "C", [-1.0])
+        TuningProblem(load_vehicle("barbosa2012"), RoadSpectrum.iso_class("C"), [-1.0])

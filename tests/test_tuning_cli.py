@@ -10,6 +10,7 @@ import numpy as np
 from roadvib.cli import main
 from roadvib.io import write_profile
 from roadvib.profile.generate import paper_undulating_road
+from roadvib.road.input_spectrum import RoadSpectrum
 from roadvib.vehicle import load_vehicle
 
 matplotlib.use("Agg")
@@ -66,12 +67,12 @@ def test_plots_return_axes():
     from roadvib.decisions.tuning_problem import TuningProblem
     from roadvib.plot.decisions import plot_design_map, plot_pareto, plot_repair
 
-    p = TuningProblem("quarter_barbosa2012", "C", [25.0], travel_limit_m=0.08, points_per_decade=40)
+    p = TuningProblem(load_vehicle("quarter_barbosa2012"), RoadSpectrum.iso_class("C"), [25.0], travel_limit_m=0.08, points_per_decade=40)
     dm = design_map(p, points=4)
     ax = plot_design_map(dm, p, optimum=dm.values[dm.best_index], start=p.start)
     assert ax.get_xscale() == "log"
     assert plot_pareto(pareto_front(p, n=3)) is not None
     road = paper_undulating_road(0, dx=0.2)
-    r = plan(road, [120 / 3.6], target="aw<=0.25", candidates=[Repair(100.0, 300.0)])
+    r = plan(load_vehicle("barbosa2012"), road, [120 / 3.6], target="aw<=0.25", candidates=[Repair(100.0, 300.0)])
     axs = plot_repair(r)
     assert len(axs) == 3 and np.isfinite(axs[2].get_ylim()).all()

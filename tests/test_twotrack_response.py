@@ -14,6 +14,7 @@ from roadvib.profile import Profile
 from roadvib.response.spectral import response
 from roadvib.response.timedomain import simulate
 from roadvib.road.coherence import generate_two_track
+from roadvib.road.input_spectrum import RoadSpectrum
 from roadvib.vehicle import load_vehicle
 
 HP = ["heave_acceleration", "pitch_acceleration"]
@@ -36,32 +37,32 @@ def test_identical_tracks_equal_half_car_in_response(car):
     v = [15.0, 33.0]
     outs_f = [*HP, "front_left_suspension_travel"]
     outs_h = [*HP, "front_suspension_travel"]
-    rf = response("C", v, vehicle=car, outputs=outs_f, coherence="identical")
-    rh = response("C", v, vehicle=half, outputs=outs_h)
+    rf = response(car, RoadSpectrum.iso_class("C"), v, outputs=outs_f, coherence="identical")
+    rh = response(half, RoadSpectrum.iso_class("C"), v, outputs=outs_h)
     np.testing.assert_allclose(rf.rms, rh.rms, rtol=1e-9)
     np.testing.assert_allclose(rf.psd, rh.psd, rtol=1e-8, atol=1e-12 * float(rh.psd.max()))
     assert rf.to_dict(None)["coherence"] == "identical" and "coherence" not in rh.to_dict(None)
     # a two-track profile with the same road on both sides: measured coherence 1 = half car
     one = Profile.from_arrays(generate_two_track(800.0, 0.05, 64e-6, coherence=1.0, seed=5)[0].elevation[:1], 0.05)
     two = Profile.from_arrays(np.vstack([one.elevation[0]] * 2), 0.05, track_names=("l", "r"))
-    pm = response(two, 20.0, vehicle=car, outputs=HP)
+    pm = response(car, two, 20.0, outputs=HP)
     assert pm.inputs.coherence == "measured"
-    np.testing.assert_allclose(pm.rms, response(one, 20.0, vehicle=half, outputs=HP).rms, rtol=1e-9)
+    np.testing.assert_allclose(pm.rms, response(half, one, 20.0, outputs=HP).rms, rtol=1e-9)
 
 
 def test_identical_tracks_equal_half_car_in_locate(car, road2):
     half = car.half_car_equivalent()
     same = Profile.from_arrays(np.vstack([road2.elevation[0]] * 2)[:, :8000], 0.05, track_names=("l", "r"))
-    a = response_along(same, 25.0, vehicle=car, outputs=(*HP, "roll_acceleration"))
-    b = response_along(same, 25.0, vehicle=half, outputs=tuple(HP))
+    a = response_along(car, same, 25.0, outputs=(*HP, "roll_acceleration"))
+    b = response_along(half, same, 25.0, outputs=tuple(HP))
     np.testing.assert_allclose(a.values[:2], b.values, atol=1e-12 * np.abs(b.values).max())
     assert np.abs(a.values[2]).max() < 1e-12 * np.abs(b.values).max()
-    la = locate(same, 25.0, vehicle=car, focus="full")
-    lb = locate(same, 25.0, vehicle=half, focus="full")
+    la = locate(car, same, 25.0, focus="full")
+    lb = locate(half, same, 25.0, focus="full")
     for k in (*(f"rms_unweighted_{o}" for o in HP), "a_w_z", "a_w_ry", "a_v"):
         np.testing.assert_allclose(la.window_rms[k], lb.window_rms[k], rtol=1e-9)
     # a one-track profile drives both sides identically, and says so
-    lo = locate(same.select(0), 25.0, vehicle=car, focus="full")
+    lo = locate(car, same.select(0), 25.0, focus="full")
     np.testing.assert_allclose(lo.window_rms["a_v"], lb.window_rms["a_v"], rtol=1e-9)
     assert "one track" in lo.note and "note" in lo.to_dict() and "note" not in lb.to_dict()
 
@@ -70,21 +71,21 @@ def test_locate_two_tracks_uses_each_track(car, road2):
     """Left and right wheels read their own tracks: the along-road roll equals the response
     to the left track alone minus (by symmetry) the response to the right track alone."""
     prof = road2.crop(0.0, 600.0)
-    both = response_along(prof, 20.0, vehicle=car, outputs=("roll_acceleration",))["roll_acceleration"]
+    both = response_along(car, prof, 20.0, outputs=("roll_acceleration",))["roll_acceleration"]
     zero = np.zeros_like(prof.elevation[0])
     left = Profile.from_arrays(np.vstack([prof.elevation[0], zero]), prof.dx)
     right = Profile.from_arrays(np.vstack([zero, prof.elevation[1]]), prof.dx)
-    sl = response_along(left, 20.0, vehicle=car, outputs=("roll_acceleration",))["roll_acceleration"]
-    sr = response_along(right, 20.0, vehicle=car, outputs=("roll_acceleration",))["roll_acceleration"]
+    sl = response_along(car, left, 20.0, outputs=("roll_acceleration",))["roll_acceleration"]
+    sr = response_along(car, right, 20.0, outputs=("roll_acceleration",))["roll_acceleration"]
     # linearity (the detrend of a zero track is zero)
     np.testing.assert_allclose(both, sl + sr, atol=1e-9 * np.abs(both).max())
     assert np.std(both) > 0.1 * np.std(sl)
-    assert locate(prof, 20.0, vehicle=car).units.keys() >= {"rms_unweighted_roll_acceleration", "a_w_rx", "a_v"}
+    assert locate(car, prof, 20.0).units.keys() >= {"rms_unweighted_roll_acceleration", "a_w_rx", "a_v"}
 
 
 def test_isotropic_roll_between_identical_and_independent(car):
     v = [10.0, 20.0, 33.0]
-    roll = {c: response("B", v, vehicle=car, outputs=["roll_acceleration", "heave_acceleration"], coherence=c,
+    roll = {c: response(car, RoadSpectrum.iso_class("B"), v, outputs=["roll_acceleration", "heave_acceleration"], coherence=c,
                         keep_psd=False).rms
             for c in ("identical", "isotropic", "independent")}
     assert np.all(roll["identical"][0] < 1e-6 * roll["independent"][0])
@@ -94,19 +95,19 @@ def test_isotropic_roll_between_identical_and_independent(car):
     assert np.all(roll["identical"][1] > roll["isotropic"][1])
     assert np.all(roll["isotropic"][1] > roll["independent"][1])
     # default for a model road is isotropic, with the car's mean track
-    r = response("B", 20.0, vehicle=car, outputs=["roll_acceleration"])
+    r = response(car, RoadSpectrum.iso_class("B"), 20.0, outputs=["roll_acceleration"])
     assert r.inputs.coherence == "isotropic" and r.inputs.track_width_m == pytest.approx(1.54)
     with pytest.raises(ParameterError):
-        response("B", 20.0, vehicle=car, coherence="measured")
+        response(car, RoadSpectrum.iso_class("B"), 20.0, coherence="measured")
     with pytest.raises(ParameterError):
-        response("B", 20.0, vehicle=car, coherence="bogus")  # type: ignore[arg-type]
+        response(car, RoadSpectrum.iso_class("B"), 20.0, coherence="bogus")  # type: ignore[arg-type]
 
 
 def test_measured_two_track_profile_matches_timesim(car, road2):
     outs = ["heave_acceleration", "roll_acceleration"]
-    r = response(road2, 20.0, vehicle=car, outputs=outs)
+    r = response(car, road2, 20.0, outputs=outs)
     assert r.inputs.coherence == "measured" and not r.note
-    t = simulate(car, road2, 20.0, outs).rms(skip_m=50.0)
+    t = simulate(car, road2, 20.0, outputs=outs).rms(skip_m=50.0)
     for o in outs:
         assert r.rms_of(o) == pytest.approx(t[o], rel=0.03)
     # the PSD integrates to the RMS and band contributions add up
@@ -114,16 +115,16 @@ def test_measured_two_track_profile_matches_timesim(car, road2):
     _, contrib = r.band_mean_square()
     np.testing.assert_allclose(contrib.sum(-1), r.mean_square, rtol=1e-9)
     # independent sides would miss the measured roll by more than the tolerance
-    ri = response(road2, 20.0, vehicle=car, outputs=outs, coherence="independent")
+    ri = response(car, road2, 20.0, outputs=outs, coherence="independent")
     assert abs(ri.rms_of("roll_acceleration") / t["roll_acceleration"] - 1) > 0.05
 
 
 def test_one_track_profile_both_sides(car, road2):
     one = road2.select(0).crop(0.0, 500.0)
-    r = response(one, 20.0, vehicle=car, outputs=["roll_acceleration", "heave_acceleration"])
+    r = response(car, one, 20.0, outputs=["roll_acceleration", "heave_acceleration"])
     assert r.inputs.coherence == "identical" and "one track" in r.note and r.to_dict()["note"] == r.note
     assert r.rms_of("roll_acceleration") < 1e-6 * r.rms_of("heave_acceleration")
-    ts = simulate(car, one, 20.0, ["roll_acceleration", "heave_acceleration"])
+    ts = simulate(car, one, 20.0, outputs=["roll_acceleration", "heave_acceleration"])
     assert np.abs(ts["roll_acceleration"]).max() < 1e-9 and "one track" in ts.to_dict()["note"]
 
 
