@@ -272,9 +272,9 @@ def _response(chunk: Profile, config: BatchConfig, models: dict[str, Any], seg0:
             continue
         road = spectra[j] if spectra is not None else window(chunk, a, b)
         for k in range(min(2, chunk.n_tracks)):
+            rk = road if spectra is None else RoadSpectrum.from_psd(spectra[j], track=k)
             for label, model in models.items():
                 outs = outputs[label]
-                rk = road if spectra is None else RoadSpectrum.from_psd(road, track=k)
                 r = resp_mod.response(model, rk, speeds, outputs=outs, band=band,
                                       keep_psd=False, track=k)
                 n1, n2 = r.band_cycles_per_m

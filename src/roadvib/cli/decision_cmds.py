@@ -101,9 +101,8 @@ def tune_cmd(
     """
     from roadvib.decisions.tuning import design_map, tune
     from roadvib.decisions.tuning_problem import TuningProblem, read_bounds_toml
-    from roadvib.vehicle import load_vehicle, write_vehicle_toml
-
     from roadvib.road.input_spectrum import RoadSpectrum
+    from roadvib.vehicle import load_vehicle, write_vehicle_toml
 
     roads = ([RoadSpectrum.from_profile(read.read(p)) for p in (profiles or [])]
              + [RoadSpectrum.iso_class(c.strip().upper()) for c in iso_class])

@@ -99,13 +99,13 @@ def response_cmd(
     *,
     read: ReadOptions,
 ) -> None:
+    from roadvib.profile import Profile
     from roadvib.response.comfort import spectral_comfort
     from roadvib.response.critical import (
         critical_speeds,
         harmful_wavelengths,
         wavelength_contributions,
     )
-    from roadvib.profile import Profile
     from roadvib.response.spectral import response
     from roadvib.road.input_spectrum import COHERENCE_MODELS, RoadSpectrum
     from roadvib.vehicle import load_vehicle

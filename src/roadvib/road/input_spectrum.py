@@ -409,28 +409,29 @@ def track_inputs(
     tracks = set(np.asarray(model.input_tracks(), dtype=int).tolist())
     if not tracks <= {0, 1}:
         raise ParameterError("vehicle", f"{model.name} has inputs on tracks other than 0 and 1")
-    is_profile = isinstance(road, Profile)
-    multi = is_profile and road.n_tracks >= 2
+    prof = road if isinstance(road, Profile) else None
+    is_profile = prof is not None
+    multi = prof is not None and prof.n_tracks >= 2
     note = ""
     if coherence is None:
         coherence = "measured" if multi else ("identical" if is_profile else "isotropic")
-        if is_profile and not multi:
-            note = (f"profile {road.name or ''!s} has one track: both wheel paths of {model.name} run on it "
+        if prof is not None and not multi:
+            note = (f"profile {prof.name or ''!s} has one track: both wheel paths of {model.name} run on it "
                     "(coherence 1, roll and other left/right differences not excited)").replace("  ", " ")
     if coherence == "measured":
-        if not multi:
+        if prof is None or not multi:
             raise ParameterError("coherence", "'measured' needs a profile with at least two tracks")
         from roadvib.road import spectrum as _spectrum
 
-        two = road.select(0, 1)
+        two = prof.select(0, 1)
         n_r, g = _spectrum.record_psd(two.elevation, two.dx)
         keep = n_r >= 2.0 / two.length * (1 - 1e-9)
         spectra = tuple(RoadSpectrum.tabulated(n_r[keep], g[i, keep],
-                                               label=f"{road.name or 'profile'} {road.track_names[i]}",
+                                               label=f"{prof.name or 'profile'} {prof.track_names[i]}",
                                                interpolation="linear")
                         for i in (0, 1))
         sp = _spectrum.psd(two, longest_wavelength=1.0 / band[0],
-                           shortest_wavelength=max(2.0 * road.dx, 1.0 / band[1]))
+                           shortest_wavelength=max(2.0 * prof.dx, 1.0 / band[1]))
         tts = _coh.two_track_spectrum(two, segment_length_m=sp.segment_length_m)
         return TrackInputs("measured", (spectra[0], spectra[1]), tts.coherence_function_at,
                            note=note)
