@@ -139,3 +139,51 @@ def test_errors():
     tab = RoadSpectrum.tabulated([0.5, 1.0], [1e-6, 1e-6])
     with pytest.raises(AnalysisError):
         response(load_vehicle("barbosa2012"), tab, 10.0, band=(0.01, 0.1))
+
+
+def _compute_calls():
+    """Every compute function that takes a vehicle, called with the given vehicle and road."""
+    from roadvib.decisions.condition import road_condition
+    from roadvib.decisions.locate import locate
+    from roadvib.decisions.plan import candidate_repairs, plan
+    from roadvib.decisions.tuning_problem import TuningProblem
+    from roadvib.profile import Profile
+    from roadvib.response.along import comfort_along, response_along
+    from roadvib.response.comfort import time_comfort
+    from roadvib.response.critical import critical_speeds, harmful_wavelengths
+    from roadvib.response.timedomain import simulate
+
+    prof = Profile.from_arrays(np.zeros(2001), 0.1)
+    return {
+        "response": lambda veh, road: response(veh, road, 20.0),
+        "response_along": lambda veh, road: response_along(veh, prof, 20.0),
+        "comfort_along": lambda veh, road: comfort_along(veh, prof, 20.0),
+        "simulate": lambda veh, road: simulate(veh, prof, 20.0),
+        "time_comfort": lambda veh, road: time_comfort(veh, {"heave_acceleration": np.zeros(10)}, 100.0),
+        "harmful_wavelengths": lambda veh, road: harmful_wavelengths(veh, 20.0),
+        "critical_speeds": lambda veh, road: critical_speeds(veh),
+        "locate": lambda veh, road: locate(veh, prof, 20.0),
+        "road_condition": lambda veh, road: road_condition(veh, prof, [20.0]),
+        "candidate_repairs": lambda veh, road: candidate_repairs(veh, prof, 20.0),
+        "plan": lambda veh, road: plan(veh, prof, [20.0]),
+        "TuningProblem": lambda veh, road: TuningProblem(veh, road, [20.0]),
+    }
+
+
+@pytest.mark.parametrize("name", sorted(_compute_calls()))
+def test_compute_functions_take_a_vehicle_model_not_a_name(name):
+    call = _compute_calls()[name]
+    with pytest.raises(ParameterError, match=r"vehicle: expected a VehicleModel \(use roadvib.load_vehicle"):
+        call("barbosa2012", RoadSpectrum.iso_class("C"))
+    with pytest.raises(ParameterError, match="got NoneType"):
+        call(None, RoadSpectrum.iso_class("C"))
+
+
+@pytest.mark.parametrize("road", ["C", (64e-6, 2.0), None])
+def test_response_takes_a_road_spectrum_or_profile_not_a_description(road):
+    for name in ("barbosa2012", "fullcar_sedan"):  # one track; two tracks (track_inputs)
+        with pytest.raises(ParameterError, match="road: expected a RoadSpectrum"):
+            response(load_vehicle(name), road, 20.0)
+    car = load_vehicle("barbosa2012")
+    with pytest.raises(ParameterError, match="expected RoadSpectrum objects"):
+        _compute_calls()["TuningProblem"](car, [road])

@@ -128,3 +128,29 @@ def test_cli_user_errors_exit_2_without_traceback(capsys, tmp_path):
     assert "bad.toml" in err and "Field required" in err
     assert main(["frf", "--speed", "10 furlongs"]) == 2
     assert "unknown speed unit" in capsys.readouterr().err
+
+
+def test_registry_is_complete_whatever_was_imported():
+    """The model types and built-ins are one table in roadvib.vehicle.library, not filled by
+    importing model modules: a fresh interpreter that imports only the library sees them all
+    and reads a full car, truck and seated TOML layout."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "from roadvib.vehicle.library import BUILTIN_VEHICLES, MODEL_TYPES, vehicle_from_dict, vehicle_to_dict\n"
+        "print(sorted(MODEL_TYPES))\n"
+        "print(sorted(BUILTIN_VEHICLES))\n"
+        "for n in ('fullcar_sedan', 'truck_3axle_walking_beam', 'truck_2axle_seat'):\n"
+        "    v = BUILTIN_VEHICLES[n]()\n"
+        "    assert type(vehicle_from_dict(vehicle_to_dict(v))) is type(v), n\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         timeout=120).stdout.splitlines()
+    assert out[0] == str(["full_car", "half_car", "quarter_car", "seated", "truck_2axle", "truck_3axle",
+                          "truck_3axle_walking_beam"])
+    assert out[1] == str(sorted([
+        "barbosa2012", "barbosa2012_seat", "fullcar_barbosa2012", "fullcar_sedan", "fullcar_sedan_seat",
+        "golden_car", "quarter_barbosa2012", "truck_2axle", "truck_2axle_seat", "truck_3axle",
+        "truck_3axle_walking_beam"]))
