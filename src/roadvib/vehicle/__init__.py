@@ -18,7 +18,8 @@ from roadvib.vehicle.base import Mode, OutputSpec, SystemMatrices, VehicleModel,
 
 # The modules built on pydantic (the parameter classes and the library) are loaded on first
 # use of one of their names (PEP 562): `import roadvib.vehicle` (the CLI's help screens,
-# which need only DEFAULT_VEHICLE) then costs about 120 ms instead of 390 ms.
+# which need only DEFAULT_VEHICLE) then takes about 0.09 s instead of 0.2 s when everything
+# is imported (python -X importtime, best of 7; pydantic is most of the difference).
 _LAZY = {
     "FullCar": "full", "FullCarParams": "full", "HalfCar": "half", "HalfCarParams": "half",
     "BUILTIN_VEHICLES": "library", "MODEL_TYPES": "library", "builtin_vehicle": "library",
