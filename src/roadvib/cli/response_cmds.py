@@ -99,6 +99,7 @@ def response_cmd(
     *,
     read: ReadOptions,
 ) -> None:
+    from roadvib.profile import Profile
     from roadvib.response.comfort import Comfort, spectral_comfort
     from roadvib.response.critical import (
         critical_speeds,
@@ -124,8 +125,9 @@ def response_cmd(
     v = (parse_speeds(speeds, name="--speeds") if speeds is not None
          else np.array([parse_speed(speed or DESIGN_SPEED, name="--speed")]))
     model = load_vehicle(vehicle)
+    road: Profile | RoadSpectrum
     if profile is not None:
-        road: Any = read.read(profile)
+        road = read.read(profile)
     elif iso_class is not None:
         road = RoadSpectrum.iso_class(iso_class)
     else:
@@ -134,7 +136,7 @@ def response_cmd(
     if coherence is not None and coherence not in COHERENCE_MODELS:
         raise ParameterError("--coherence", f"expected one of {', '.join(COHERENCE_MODELS)}, got {coherence!r}")
     width = None if track_width is None else parse_length(track_width, name="--track-width")
-    r = response(road, v, vehicle=model, outputs=outs, band=(n1, n2), coherence=coherence,
+    r = response(model, road, v, outputs=outs, band=(n1, n2), coherence=coherence,
                  track_width_m=width)
 
     def comfort_at(k: int) -> Comfort:
@@ -242,13 +244,14 @@ def locate_cmd(
     read: ReadOptions,
 ) -> None:
     from roadvib.decisions.locate import locate
+    from roadvib.vehicle import load_vehicle
     from roadvib.vocab import LOCATE_FOCUSES
 
     if focus not in LOCATE_FOCUSES:
         raise ParameterError("focus", f"unknown focus {focus!r} (harmful, full)")
     prof = read.read(profile)
     res = locate(
-        prof, parse_speed(speed, name="--speed"), vehicle=vehicle, window_m=parse_length(window, name="--window"),
+        load_vehicle(vehicle), prof, parse_speed(speed, name="--speed"), window_m=parse_length(window, name="--window"),
         step_m=None if step is None else parse_length(step, name="--step"), band=_parse_band(band),
         threshold_m_s2=threshold, relative_threshold=relative_threshold, focus=focus,
     )

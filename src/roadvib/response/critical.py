@@ -29,8 +29,7 @@ import numpy as np
 from roadvib.errors import ParameterError
 from roadvib.response.spectral import Response, octave_band_edges
 from roadvib.results import concise_repr, records_frame
-from roadvib.vehicle.base import VehicleModel
-from roadvib.vehicle.library import load_vehicle
+from roadvib.vehicle.base import VehicleModel, require_vehicle
 from roadvib.vocab import WheelbaseFilter
 
 __all__ = [
@@ -110,13 +109,13 @@ class HarmfulWavelength:
         return records_frame([self.to_dict()])
 
 
-def harmful_wavelengths(vehicle: str | VehicleModel | None, speed_m_s: float) -> list[HarmfulWavelength]:
+def harmful_wavelengths(vehicle: VehicleModel, speed_m_s: float) -> list[HarmfulWavelength]:
     """Road wavelength that excites each mode at a speed, ``λ = V / f``.
 
     Parameters
     ----------
     vehicle
-        Vehicle name, TOML path or model (default ``barbosa2012``).
+        The vehicle.
     speed_m_s
         Speed, m/s (> 0).
 
@@ -128,7 +127,7 @@ def harmful_wavelengths(vehicle: str | VehicleModel | None, speed_m_s: float) ->
     v = float(speed_m_s)
     if not np.isfinite(v) or v <= 0:
         raise ParameterError("speed", f"must be > 0 m/s, got {speed_m_s!r}")
-    model = load_vehicle(vehicle)
+    model = require_vehicle(vehicle)
     return [HarmfulWavelength(m.label, i + 1, m.undamped_hz, m.damped_hz, m.damping_ratio, v,
                               v / m.undamped_hz)
             for i, m in enumerate(model.modes()) if m.undamped_hz > 0]
@@ -178,7 +177,7 @@ class CriticalSpeed:
 
 
 def critical_speeds(
-    vehicle: str | VehicleModel | None = None,
+    vehicle: VehicleModel,
     *,
     speed_range_m_s: tuple[float, float] = (1.0, 70.0),
     max_order: int = 10,
@@ -188,7 +187,7 @@ def critical_speeds(
     Parameters
     ----------
     vehicle
-        Vehicle name, TOML path or model (default ``barbosa2012``).
+        The vehicle.
     speed_range_m_s
         Keep speeds inside this range, m/s.
     max_order
@@ -206,7 +205,7 @@ def critical_speeds(
     mode: which one matters depends on the output (heave sees the bounce filter, pitch the
     pitch filter) and on the mode shape.
     """
-    model = load_vehicle(vehicle)
+    model = require_vehicle(vehicle)
     L = wheelbase_m(model)
     if L is None or L <= 0:
         return []
