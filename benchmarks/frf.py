@@ -27,9 +27,11 @@ os.environ.setdefault("MKL_NUM_THREADS", "1")
 import numpy as np
 
 from _timing import best_of
+from roadvib.response.power import band_rms, clipped_trapezoid_weights
 from roadvib.standards import iso_8608
 from roadvib.vehicle import load_vehicle
-from roadvib.vehicle.sweep import batch_weighted_power
+from roadvib.vehicle.frf import FRF
+from roadvib.vehicle.sweep import batch_output_receptance
 
 N_F, N_V, N_P = 2000, 200, 100
 OUTPUTS = ("heave_acceleration", "pitch_acceleration")
@@ -52,17 +54,20 @@ def variants(n: int, seed: int = 1) -> list:
     return out
 
 
+def road_psd(f: np.ndarray, speeds: np.ndarray) -> np.ndarray:
+    """S(f; V) = Gd(f/V)/V, m²/Hz, (V, f)."""
+    return iso_8608.gd(f[None, :] / speeds[:, None], GD_N0) / speeds[:, None]
+
+
 def weights(f: np.ndarray, speeds: np.ndarray) -> np.ndarray:
-    """W(V, f) = Gd(f/V)/V · Δf inside the spatial band, trapezoid weights on the f grid."""
-    df = np.gradient(f)
-    n = f[None, :] / speeds[:, None]
-    S = iso_8608.gd(n, GD_N0) / speeds[:, None]
-    inside = (n >= N_BAND[0]) & (n <= N_BAND[1])
-    return np.where(inside, S * df[None, :], 0.0)
+    """W(V, f) = S(f; V) w(V, f): the road PSD times the trapezoid weights clipped at the
+    spatial band (the quadrature of roadvib.response.power)."""
+    return road_psd(f, speeds) * clipped_trapezoid_weights(f, speeds * N_BAND[0], speeds * N_BAND[1])
 
 
 def roadvib_grid(models, f, speeds) -> np.ndarray:
-    return np.sqrt(batch_weighted_power(models, f, speeds, OUTPUTS, weights(f, speeds)))
+    frf = FRF.from_model(models[0], f, speeds, OUTPUTS, receptance=batch_output_receptance(models, f, OUTPUTS))
+    return band_rms(frf, road_psd(f, speeds), (speeds * N_BAND[0], speeds * N_BAND[1]))
 
 
 def control_slice(models, f, speeds) -> np.ndarray:
@@ -90,7 +95,6 @@ def stage_bounds(models, f, speeds, t_cpu: float) -> None:
     frequency), the weighted power (one GEMM for all pairs and speeds), and the rate of
     a GEMM of the same shape on random data (what BLAS gives on this core)."""
     from roadvib.vehicle import kernels
-    from roadvib.vehicle.sweep import batch_output_receptance
 
     W = weights(f, speeds)
     w = 2 * np.pi * f
@@ -113,7 +117,7 @@ def stage_bounds(models, f, speeds, t_cpu: float) -> None:
           f" {flops / 1e6:.0f} MFLOP) alone takes {t_g * 1e3:.1f} ms ({flops / t_g / 1e9:.1f} GFLOP/s);"
           f" road weights {t_w * 1e3:.1f} ms")
     rest = t_cpu - t_y - t_wp - t_w
-    print(f"    other (Python glue: grouping by axle geometry, sqrt) {max(rest, 0.0) * 1e3:.1f} ms")
+    print(f"    other (Python glue: the FRF object, sqrt) {max(rest, 0.0) * 1e3:.1f} ms")
     bound = t_y + t_g
     print(f"  bound from these parts (solves + GEMM at the measured rates): {bound * 1e3:.1f} ms"
           f" = {N_F * N_V * N_P / bound / 1e6:.0f} M evaluations/s")

@@ -9,12 +9,11 @@ import scipy.signal
 
 from roadvib.cli import main
 from roadvib.profile import Profile
+from roadvib.response.power import band_rms, output_spectra
 from roadvib.road.coherence import (
     TwoTrackSpectrum,
     generate_two_track,
     isotropic_coherence,
-    mean_square,
-    response_psd,
     two_track_spectrum,
 )
 from roadvib.standards import iso_8608
@@ -74,7 +73,8 @@ def test_cross_spectrum_convention_with_a_shifted_track():
                                atol=0.05)
     car = builtin_vehicle("fullcar_sedan")
     V = 15.0
-    f, psd = response_psd(car, spec, V, ["roll", "heave"])
+    f = V * spec.n
+    psd = output_spectra(car.frf(f, V, ["roll", "heave"]), spec.S / V)[:, 0]  # S(f) = S(n)/V
     # reference: single track, right wheels delayed by 0.8 m extra
     Y = car.output_receptance(f, ["roll", "heave"])
     x = car.input_offsets_m() + np.array([0, 0.8, 0, 0.8])
@@ -88,13 +88,16 @@ def test_general_sum_equals_weighted_power_and_half_car_special_case():
     spec = TwoTrackSpectrum.from_iso8608(GD_C, n, track_width_m=1.5)
     car = builtin_vehicle("fullcar_sedan_seat")
     outs = ["heave_acceleration", "roll_acceleration", "seat_acceleration"]
-    fast = mean_square(car, spec, [10.0, 25.0], outs)
-    for i, V in enumerate((10.0, 25.0)):
-        f, psd = response_psd(car, spec, V, outs)
-        np.testing.assert_allclose(psd @ (V * np.gradient(n)), fast[:, i], rtol=1e-10)
+    for V in (10.0, 25.0):
+        f = V * n
+        frf = car.frf(f, V, outs)
+        psd = output_spectra(frf, spec.S / V)[:, 0]
+        fast = band_rms(frf, spec.S / V)[:, 0] ** 2
+        np.testing.assert_allclose(np.trapezoid(psd, f), fast, rtol=1e-10)
     # a single-track model (half car): only S_ll matters
     half = builtin_vehicle("barbosa2012")
-    f, psd = response_psd(half, spec, 20.0, ["heave"])
+    f = 20.0 * n
+    psd = output_spectra(half.frf(f, 20.0, ["heave"]), spec.S / 20.0)[:, 0]
     H = half.frf(f, 20.0, ["heave"]).values[0, 0]
     np.testing.assert_allclose(psd[0], np.abs(H) ** 2 * spec.S[0, 0].real / 20.0, rtol=1e-10)
 

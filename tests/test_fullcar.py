@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from roadvib.response import timedomain as timesim
-from roadvib.road.coherence import TwoTrackSpectrum, generate_two_track, mean_square
+from roadvib.response.power import band_rms
+from roadvib.road.coherence import TwoTrackSpectrum, generate_two_track
 from roadvib.standards import iso_8608
 from roadvib.vehicle import FullCar, builtin_vehicle, load_vehicle
 from roadvib.vehicle.library import vehicle_from_dict, vehicle_to_dict, vehicle_to_toml
@@ -46,7 +47,8 @@ def test_roll_appears_with_independent_tracks():
                                          coherence=lambda n: np.zeros_like(n))
     iso = TwoTrackSpectrum.from_iso8608(iso_8608.gd_n0_of_class("C"), n, track_width_m=1.5)
     outs = ["roll", "heave"]
-    r1, r0, ri = (mean_square(car, s, 20.0, outs)[:, 0] for s in (coh1, coh0, iso))
+    f = 20.0 * n
+    r1, r0, ri = (band_rms(car.frf(f, 20.0, outs), s.S / 20.0)[:, 0] ** 2 for s in (coh1, coh0, iso))
     assert r1[0] < 1e-12 * r0[0]
     assert r0[0] > ri[0] > 0
     # heave with independent tracks: half the power of the coherent sum minus ... bounded
@@ -96,7 +98,8 @@ def test_time_simulation_two_track_agrees_with_spectral_rms():
     V = 20.0
     outs = ["heave_acceleration", "pitch_acceleration", "roll_acceleration",
             "front_left_suspension_travel", "rear_right_tyre_load_ratio"]
-    ms = mean_square(car, spec, V, outs, dn=1.0 / (prof.n_samples * prof.dx))[:, 0]
+    # the generator's spectrum at f = V n, S(f) = S(n)/V, through the power kernel
+    ms = band_rms(car.frf(V * spec.n, V, outs), spec.S / V)[:, 0] ** 2
     sim = timesim.simulate(car, prof, V, outs).rms(skip_s=10.0)
     for i, o in enumerate(outs):
         assert sim[o] == pytest.approx(np.sqrt(ms[i]), rel=0.03), o

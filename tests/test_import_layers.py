@@ -36,14 +36,6 @@ _SUPPORT = {
     "roadvib.io.figure_file", "roadvib.io.atomic", "roadvib.profile", "roadvib.profile.base",
     "roadvib.data",
 }
-#: Imports across the road/vehicle line still to be moved into ``response`` (the two-track
-#: response and the vehicle's road input), allowed until they are.
-_PENDING = {
-    ("roadvib.road.coherence", "roadvib.vehicle.kernels"),
-    ("roadvib.road.coherence", "roadvib.vehicle.base"),
-    ("roadvib.road.input_spectrum", "roadvib.vehicle.base"),
-}
-
 #: Top-level package → layer.
 _PACKAGES = {
     "standards": "core", "profile": "profile", "io": "io", "road": "road",
@@ -125,8 +117,6 @@ def violations(source: str, module: str, *, is_package: bool = False) -> list[st
             continue  # a package importing its own modules
         theirs = layer_of(target)
         if RANK[theirs] < RANK[own] or theirs == own:
-            continue
-        if (module, target) in _PENDING:
             continue
         if lazy and theirs in LAZY_OK and RANK[own] >= RANK["profile"]:
             continue

@@ -11,7 +11,9 @@ from roadvib.vehicle import (
     kernels,
     load_vehicle,
 )
-from roadvib.vehicle.sweep import batch_output_receptance, batch_weighted_power
+from roadvib.response.power import band_rms
+from roadvib.vehicle.frf import FRF
+from roadvib.vehicle.sweep import batch_output_receptance
 
 F = np.geomspace(0.05, 40.0, 400)
 
@@ -145,11 +147,14 @@ def test_parameter_batch_equals_one_by_one():
     Y = batch_output_receptance(models, F, outs)
     for i, m in enumerate(models):
         np.testing.assert_allclose(Y[i], m.output_receptance(F, outs), rtol=1e-12)
-    W = np.ones((2, F.size))
-    P = batch_weighted_power([*models, symmetric_half_car()], F, np.array([10.0, 30.0]), outs, W)
-    for i, m in enumerate([*models, symmetric_half_car()]):
-        ref = np.sum(np.abs(m.frf(F, [10.0, 30.0], outs).values) ** 2, axis=-1)
-        np.testing.assert_allclose(P[i], ref, rtol=1e-10)
+    # an FRF of the parameter sets (one geometry) through the power kernel: the RMS of each
+    # set equals the trapezoid integral of its own |H|² S
+    S = np.ones((2, F.size))
+    frf = FRF.from_model(base, F, np.array([10.0, 30.0]), outs, receptance=Y)
+    P = band_rms(frf, S)
+    for i, m in enumerate(models):
+        ref = np.trapezoid(np.abs(m.frf(F, [10.0, 30.0], outs).values) ** 2, F, axis=-1)
+        np.testing.assert_allclose(P[i] ** 2, ref, rtol=1e-10)
 
 
 def test_tyre_force_and_load_ratio():

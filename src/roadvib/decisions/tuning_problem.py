@@ -15,8 +15,8 @@ constraints are, over every road, speed and axle,
     k_σ · σ_travel ≤ travel limit     (e.g. 3σ: exceeded 0.27 % of the time for a Gaussian)
     σ_(tyre force / static load) ≤ tyre load limit      (road holding)
 
-Every evaluation goes through the vectorised FRF kernels (:mod:`roadvib.vehicle.sweep`,
-:func:`roadvib.vehicle.kernels.weighted_power`): many parameter sets × frequencies ×
+Every evaluation goes through the vectorised receptances (:mod:`roadvib.vehicle.sweep`) and
+the power kernel (:func:`roadvib.response.power.band_rms`): many parameter sets × frequencies ×
 speeds × roads in a few array operations. A :class:`TuningProblem` holds the vehicle,
 roads, speeds, variables, bounds and limits; :meth:`TuningProblem.evaluate` gives the
 criterion and constraints of ``(P, d)`` parameter sets.
@@ -40,12 +40,12 @@ import numpy as np
 
 from roadvib.errors import AnalysisError, ParameterError
 from roadvib.response.comfort import SeatPoint, seat_axes
-from roadvib.response.spectral import clipped_trapezoid_weights
+from roadvib.response.power import band_rms
 from roadvib.results import concise_repr, table_frame
 from roadvib.road.input_spectrum import DEFAULT_BAND, RoadSpectrum, road_spectrum
 from roadvib.standards.iso_2631_1 import weighting_magnitude
-from roadvib.vehicle import kernels
 from roadvib.vehicle.base import VehicleModel
+from roadvib.vehicle.frf import FRF
 from roadvib.vehicle.library import load_vehicle
 from roadvib.vehicle.sweep import batch_output_receptance
 
@@ -258,12 +258,8 @@ class TuningProblem:
         f_lo, f_hi = float(v.min() * lo_n.min()), float(v.max() * hi_n.max())
         npts = max(int(np.ceil(np.log10(f_hi / f_lo) * max(ppd, 20))) + 1, 16)
         f = np.geomspace(f_lo, f_hi, npts)
-        R, V = len(self.roads), v.size
+        R = len(self.roads)
         rv_v = np.tile(v, R)  # (R·V,)  road-major
-        W = np.empty((R * V, f.size))
-        for r, road in enumerate(self.roads):
-            wq = clipped_trapezoid_weights(f, v * lo_n[r], v * hi_n[r])
-            W[r * V:(r + 1) * V] = wq * road.temporal_psd(f[None, :], v[:, None])
         if callable(self.weighting):
             w2 = np.asarray(self.weighting(f), dtype=float)
             if w2.shape != f.shape:
@@ -272,8 +268,9 @@ class TuningProblem:
             w2 = weighting_magnitude(f, str(self.weighting)) ** 2
         self.frequency_hz = f
         self._rv_speeds = rv_v
-        self._W = W
-        self._Wc = W * w2[None, :]
+        self._S = np.concatenate([road.temporal_psd(f[None, :], v[:, None]) for road in self.roads])  # (R·V, f)
+        self._band_hz = (np.concatenate([v * lo for lo in lo_n]), np.concatenate([v * hi for hi in hi_n]))
+        self._w2 = w2
 
     def model_at(self, values: Sequence[float] | np.ndarray, *, name: str | None = None) -> VehicleModel:
         """The vehicle with the variables set to ``values`` (SI)."""
@@ -304,19 +301,13 @@ class TuningProblem:
     def _evaluate_chunk(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         models = [self.model_at(row) for row in X]
         f = self.frequency_hz
-        w = 2 * np.pi * f
         Y = batch_output_receptance(models, f, self._outs)  # (P, f, o, m)
-        offs = np.asarray(self.base.input_offsets_m(), dtype=float)
-        groups = np.asarray(self.base.input_tracks(), dtype=int)
+        frf = FRF.from_model(self.base, f, self._rv_speeds, self._outs, receptance=Y)
         ns = len(self._seat)
-        Ys = np.zeros_like(Y[:, :, :1, :])
-        for i, c in enumerate(self._seat.values()):
-            Ys = Ys + c * Y[:, :, i:i + 1, :]
-        ms_seat = kernels.weighted_power(Ys, w, offs, self._rv_speeds, self._Wc, input_groups=groups)
-        ms_rest = kernels.weighted_power(Y[:, :, ns:, :], w, offs, self._rv_speeds, self._W, input_groups=groups)
+        seat = band_rms(frf.combine({"seat": self._seat}), self._S, self._band_hz, weighting=self._w2)
+        rms = band_rms(frf.select(self._outs[ns:]), self._S, self._band_hz)  # (P, o', R·V)
         R, V = len(self.roads), self.speeds_m_s.size
-        comfort = np.sqrt(np.maximum(ms_seat[:, 0, :], 0.0)).reshape(-1, R, V)
-        rms = np.sqrt(np.maximum(ms_rest, 0.0))  # (P, o', R·V)
+        comfort = seat[:, 0, :].reshape(-1, R, V)
         nt = len(self._travel)
         travel = self.travel_sigma * rms[:, :nt].max(axis=(1, 2)) if nt else np.zeros(X.shape[0])
         tyre = rms[:, nt:].max(axis=(1, 2)) if self._tyre else np.zeros(X.shape[0])

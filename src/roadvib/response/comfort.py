@@ -11,7 +11,8 @@ the time-domain method; both put :func:`comfort_summary`'s dict under ``"comfort
   is ``pitch_acceleration``; for a model with ``heave`` only (quarter car) ``z`` is
   ``heave_acceleration`` (``x_m`` must be 0). Pass ``combination=`` for any other model.
 - :func:`weighted_rms_from_psd` ``(f, G, weighting)``: a_w from a one-sided
-  acceleration PSD, ``a_w² = ∫ |W(f)|² G(f) df`` (trapezoid on the given grid).
+  acceleration PSD, ``a_w² = ∫ |W(f)|² G(f) df`` (trapezoid on the given grid, the
+  quadrature of :func:`roadvib.response.power.band_rms`).
 - :func:`weighted_rms_from_time` ``(a, fs, weighting)``: a_w from a time history.
 - :func:`spectral_comfort` ``(model, f, V, S, seats=…)``: everything for the spectral
   method from the model's FRF and the temporal road PSD ``S(f)`` (m²/Hz, one-sided).
@@ -63,6 +64,7 @@ from typing import Any, Literal
 import numpy as np
 
 from roadvib.errors import ParameterError
+from roadvib.response.power import band_rms, clipped_trapezoid_weights
 from roadvib.standards.iso_2631_1 import (
     AXIS_WEIGHTING,
     COMFORT_K_FACTORS,
@@ -76,6 +78,7 @@ from roadvib.standards.iso_2631_1 import (
     weighting_response,
 )
 from roadvib.vehicle.base import VehicleModel
+from roadvib.vehicle.frf import FRF
 
 __all__ = [
     "DEFAULT_SEATS",
@@ -191,14 +194,16 @@ def weighted_rms_from_psd(frequency_hz: np.ndarray, psd: np.ndarray, weighting: 
     Returns
     -------
     float
-        ``a_w = sqrt(∫ |W(f)|² G(f) df)`` (trapezoid rule), m/s² (rad/s²).
+        ``a_w = sqrt(∫ |W(f)|² G(f) df)`` (the trapezoidal rule on the grid, the quadrature
+        of :func:`roadvib.response.power.band_rms`), m/s² (rad/s²).
     """
     f = np.asarray(frequency_hz, dtype=float)
     g = np.asarray(psd, dtype=float)
     if f.ndim != 1 or g.shape != f.shape:
         raise ParameterError("psd", f"PSD of shape {g.shape} does not match {f.size} frequencies")
     w2 = weighting_magnitude(f, weighting) ** 2
-    return float(np.sqrt(max(float(np.trapezoid(w2 * g, f)), 0.0)))
+    wq = clipped_trapezoid_weights(f, f[:1], f[-1:])[0]
+    return float(np.sqrt(max(float(np.sum(wq * w2 * g)), 0.0)))
 
 
 def weighting_sos(weighting: str, fs: float) -> np.ndarray:
@@ -347,33 +352,18 @@ def spectral_comfort(
     kept; its PSD is ``|H_seat|² S``. Inputs on different tracks (a full car) combine through
     the cross-spectral matrix, ``Σ_ab Re(H_a S_ab H_b*)`` with ``H_a`` the sum over track ``a``'s
     inputs; given a 1-D PSD they are taken as uncorrelated with that PSD (their |H|² add).
+    The weighted mean square is :func:`roadvib.response.power.band_rms` over the whole grid.
     """
     f = np.asarray(frequency_hz, dtype=float)
-    cross = np.asarray(temporal_psd)
-    s = np.asarray(temporal_psd, dtype=float) if cross.ndim == 1 else np.ones_like(f)
-    outs = seat_outputs(model, seats)
-    Y = model.output_receptance(f, outs)  # (f, o, m)
-    offs = np.asarray(model.input_offsets_m(), dtype=float)
-    tracks = np.asarray(model.input_tracks(), dtype=int)
-    ph = np.exp(-2j * np.pi * f[:, None] * offs[None, :] / float(speed_m_s))  # (f, m)
+    frf = FRF.from_model(model, f, np.array([float(speed_m_s)]), seat_outputs(model, seats))
     res: dict[str, dict[str, float]] = {}
     for seat in seats:
+        axes = seat_axes(model, seat)
+        seat_frf = frf.combine(axes)
         res[seat.name] = {}
-        for axis, comb in seat_axes(model, seat).items():
-            h = np.zeros((f.size, offs.size), dtype=complex)
-            for o, c in comb.items():
-                h += c * Y[:, outs.index(o), :]
-            h *= ph
-            g = np.zeros_like(f)
-            if cross.ndim == 3:
-                hs = [h[:, tracks == t].sum(axis=1) for t in range(cross.shape[0])]
-                for a in range(len(hs)):
-                    for b in range(len(hs)):
-                        g += (hs[a] * cross[a, b] * np.conj(hs[b])).real
-            else:
-                for t in np.unique(tracks):
-                    g += np.abs(h[:, tracks == t].sum(axis=1)) ** 2
-            res[seat.name][axis] = weighted_rms_from_psd(f, g * s, AXIS_WEIGHTING[axis])
+        for axis in axes:
+            w2 = weighting_magnitude(f, AXIS_WEIGHTING[axis]) ** 2
+            res[seat.name][axis] = float(band_rms(seat_frf.select([axis]), temporal_psd, weighting=w2)[0, 0])
     return comfort_summary(res, method="spectral", x_m={p.name: p.x_m for p in seats})
 
 

@@ -18,14 +18,16 @@ Numerics: the integral is evaluated on a log-spaced frequency grid (default 1000
 decade, about 0.23 % steps, far below the half-power width ``2ζ f`` of any mode with
 ``ζ ≥ 0.01`` and 10+ points per period of the wheelbase filter up to 10 cycles/m for
 wheelbases below 25 m) with the trapezoidal rule clipped exactly at each speed's band
-edges (the quadrature is exact for integrands linear between grid points). A speed sweep
-uses one grid covering every speed's band and :func:`roadvib.vehicle.kernels.weighted_power`,
-so it costs one receptance evaluation and a few matrix products.
+edges (the quadrature is exact for integrands linear between grid points). Both the PSD
+and the RMS come from the one power kernel, :mod:`roadvib.response.power` (a speed sweep
+uses one grid covering every speed's band, so it costs one receptance evaluation and a few
+matrix products).
 
 The road input (the PSD sources and, for two-track vehicles, the left/right cross-spectral
-model ``σ² = Σ_f w Σ_jk Y_j S_{t_j t_k}(f/V)/V e^{−iω(x_j−x_k)/V} Y_k*``) is described and
-built in :mod:`roadvib.road.input_spectrum`. One-track vehicles (quarter and half car, trucks) use a
-single PSD.
+model ``σ² = Σ_f w Σ_jk Y_j S_{t_j t_k}(f/V)/V e^{−iω(x_j−x_k)/V} Y_k*``) is described in
+:mod:`roadvib.road.input_spectrum` and built for a vehicle by
+:func:`roadvib.response.inputs.track_inputs`. One-track vehicles (quarter and half car,
+trucks) use a single PSD.
 
 References
 ----------
@@ -48,6 +50,8 @@ import numpy as np
 from roadvib.errors import AnalysisError, ParameterError
 from roadvib.limits import check_allocation
 from roadvib.results import concise_repr
+from roadvib.response.inputs import track_inputs
+from roadvib.response.power import band_rms, clipped_trapezoid_weights, output_spectra
 from roadvib.road.input_spectrum import (
     DEFAULT_BAND,
     CoherenceModel,
@@ -55,10 +59,9 @@ from roadvib.road.input_spectrum import (
     TrackInputs,
     check_band,
     road_spectrum,
-    track_inputs,
 )
-from roadvib.vehicle import kernels
 from roadvib.vehicle.base import VehicleModel
+from roadvib.vehicle.frf import FRF
 from roadvib.vehicle.library import load_vehicle
 
 __all__ = [
@@ -66,7 +69,6 @@ __all__ = [
     "TYRE_LIFT_OFF_RMS",
     "ModelValidityWarning",
     "Response",
-    "clipped_trapezoid_weights",
     "default_outputs",
     "octave_band_edges",
     "response",
@@ -75,21 +77,6 @@ __all__ = [
 
 DEFAULT_POINTS_PER_DECADE = 1000
 """Default density of the log-spaced frequency grid."""
-
-
-def _track_power(Y: np.ndarray, f: np.ndarray, offsets: np.ndarray, speeds: np.ndarray,
-                 groups: np.ndarray, cross: np.ndarray) -> np.ndarray:
-    """``Σ_ab Re(H_a S_ab H_b*)`` with ``H_a = Σ_{j∈a} Y_j e^{−iωx_j/V}``, shape ``(o, V, f)``;
-    ``cross`` is ``(g, g, V, f)``."""
-    ph = kernels.delay_phases(2 * np.pi * f, offsets, speeds)  # (V, f, m)
-    ng = cross.shape[0]
-    H = [np.einsum("fom,vfm->ovf", Y[:, :, groups == a], ph[:, :, groups == a]) for a in range(ng)]
-    out = np.zeros((Y.shape[1], speeds.size, f.size))
-    for a in range(ng):
-        out += (H[a].real**2 + H[a].imag**2) * cross[a, a].real[None]
-        for b in range(a + 1, ng):
-            out += 2 * (H[a] * np.conj(H[b]) * cross[a, b][None]).real
-    return out
 
 
 # ---------------------------------------------------------------------------- helpers
@@ -104,52 +91,12 @@ def default_outputs(model: VehicleModel) -> tuple[str, ...]:
     return tuple(first + rest)
 
 
-def clipped_trapezoid_weights(f: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    """Quadrature weights of the trapezoidal rule clipped at band edges.
-
-    Parameters
-    ----------
-    f
-        Increasing grid ``(f,)`` (Hz, or any unit).
-    lo, hi
-        Lower and upper integration limits ``(V,)``, in the unit of ``f``.
-
-    Returns
-    -------
-    numpy.ndarray
-        Weights ``w[V, i]`` with ``Σ_i w g(f_i) = ∫_{lo_V}^{hi_V} ĝ df`` exactly for the
-        piecewise-linear interpolant ``ĝ`` of ``g`` on the grid ``f`` (zero outside it).
-    """
-    a, b = f[:-1][None, :], f[1:][None, :]
-    h = b - a
-    s = np.clip(lo[:, None], a, b)
-    t = np.clip(hi[:, None], a, b)
-    w_left = ((b - s) ** 2 - (b - t) ** 2) / (2 * h)
-    w_right = ((t - a) ** 2 - (s - a) ** 2) / (2 * h)
-    w = np.zeros((lo.size, f.size))
-    w[:, :-1] += w_left
-    w[:, 1:] += w_right
-    return w
-
-
 def octave_band_edges(f_lo: float, f_hi: float, *, fraction: int = 1, base: float = 1.0) -> np.ndarray:
     """Edges of 1/``fraction``-octave bands (base 2) centred on ``base · 2^(k/fraction)``
     covering ``[f_lo, f_hi]``; the unit is that of the arguments (Hz or m)."""
     k0 = int(np.floor(np.log2(f_lo / base) * fraction - 0.5))
     k1 = int(np.ceil(np.log2(f_hi / base) * fraction + 0.5))
     return base * 2.0 ** ((np.arange(k0, k1 + 1) + 0.5) / fraction)
-
-
-def _group_power(Y: np.ndarray, f: np.ndarray, offsets: np.ndarray, speeds: np.ndarray,
-                 groups: np.ndarray) -> np.ndarray:
-    """``Σ_g |Σ_{j∈g} Y_j e^{−iωx_j/V}|²``, shape ``(o, V, f)``."""
-    ph = kernels.delay_phases(2 * np.pi * f, offsets, speeds)  # (V, f, m)
-    out = np.zeros((Y.shape[1], speeds.size, f.size))
-    for g in np.unique(groups):
-        sel = groups == g
-        H = np.einsum("fom,vfm->ovf", Y[:, :, sel], ph[:, :, sel])
-        out += H.real**2 + H.imag**2
-    return out
 
 
 # ---------------------------------------------------------------------------- result
@@ -429,18 +376,11 @@ def response(
                      hint="fewer speeds or a narrower speed range")
     f = np.geomspace(f_lo, f_hi, max(npts, 3))
     wq = clipped_trapezoid_weights(f, v * n1e, v * n2e)  # (V, f)
-    Y = model.output_receptance(f, outs)  # (f, o, m)
-    offsets = model.input_offsets_m()
-    if inputs is None:
-        S = spec.temporal_psd(f[None, :], v[:, None])  # (V, f)
-        ms = kernels.weighted_power(Y, 2 * np.pi * f, offsets, v, S * wq, input_groups=groups)
-        psd = _group_power(Y, f, offsets, v, groups) * S[None] if keep_psd else None
-    else:
-        cross = inputs.cross_psd(f, v)  # (2, 2, V, f)
-        ms = kernels.weighted_power(Y, 2 * np.pi * f, offsets, v, None, input_groups=groups,
-                                    cross_weights=cross * wq[None, None])
-        psd = _track_power(Y, f, offsets, v, groups, cross) if keep_psd else None
-    rms = np.sqrt(np.maximum(ms, 0.0))
+    frf = FRF.from_model(model, f, v, outs)
+    # one PSD for a one-track vehicle, (V, f); the track cross-spectral matrix, (2, 2, V, f)
+    road_in = spec.temporal_psd(f[None, :], v[:, None]) if inputs is None else inputs.cross_psd(f, v)
+    rms = band_rms(frf, road_in, (v * n1e, v * n2e))
+    psd = output_spectra(frf, road_in) if keep_psd else None
     warn_if_wheel_lifts_off(outs, rms, speeds_m_s=v)
     return Response(
         frequency_hz=f,

@@ -1,5 +1,5 @@
-"""Two wheel paths: their cross-spectral matrix, left/right coherence, and the response of
-multi-input vehicles (full car, seated full car) to both tracks at once.
+"""Two wheel paths: their cross-spectral matrix, left/right coherence, and a generator of
+correlated tracks.
 
 Cross-spectral matrix
 ---------------------
@@ -23,15 +23,10 @@ road with the phase factor ``e^{2πi m B}``.
 
 Response
 --------
-A vehicle with inputs ``j`` on tracks ``t_j`` at distances ``x_j`` behind the first axle
-has, at speed ``V`` and ``f = V n``, the response PSD
-
-    S_y(f) = Σ_jk Y_j(f) S_{t_j t_k}(n) e^{−iω(x_j − x_k)/V} Y_k(f)* / V,
-
-i.e. ``H S_u Hᴴ`` with the delays as phase terms; the half car is the case of one track.
-With equal auto-spectra and a real coherence function it reduces to
-:func:`roadvib.vehicle.kernels.weighted_power` (``input_groups`` = tracks, ``coherence`` = γ),
-which :func:`mean_square` then uses.
+A vehicle with inputs on both tracks (full car, seated full car) responds to this matrix
+through the power kernel :mod:`roadvib.response.power` (``G_y = Σ_ab H_a S_ab H_b*`` with
+``H_a`` the FRF summed over track ``a``'s inputs with their delays; docs/method.md §3);
+the vehicle's input model is built by :func:`roadvib.response.inputs.track_inputs`.
 
 References
 ----------
@@ -58,16 +53,11 @@ from roadvib.profile import Profile
 from roadvib.results import concise_repr, table_frame
 from roadvib.serialize import to_jsonable
 from roadvib.standards import iso_8608
-from roadvib.vehicle import kernels
-from roadvib.vehicle.base import VehicleModel
 
 __all__ = [
     "TwoTrackSpectrum",
     "generate_two_track",
     "isotropic_coherence",
-    "mean_square",
-    "response_psd",
-    "track_width_m",
     "two_track_spectrum",
 ]
 
@@ -284,119 +274,6 @@ def two_track_spectrum(
     count = 1 + (profile.n_samples - nseg) // (nseg - nseg // 2)
     names = (profile.track_names[ia], profile.track_names[ib])
     return TwoTrackSpectrum(n[keep], S, names, "profile", count)
-
-
-# ---------------------------------------------------------------------------- response
-def _input_cross(model: VehicleModel, S: np.ndarray) -> np.ndarray:
-    """Map a track cross-spectral matrix ``(2, 2, k)`` onto the inputs, ``(k, m, m)``."""
-    t = np.asarray(model.input_tracks(), dtype=int)
-    if np.any(t > 1) or np.any(t < 0):
-        raise ParameterError("vehicle", f"{model.name} has inputs on tracks other than 0 and 1")
-    return np.moveaxis(S[t[:, None], t[None, :]], -1, 0)
-
-
-def response_psd(
-    model: VehicleModel,
-    spectrum: TwoTrackSpectrum,
-    speed_m_s: float,
-    outputs: Sequence[str],
-    *,
-    n: np.ndarray | None = None,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Response PSD of outputs to both tracks, ``H S_u Hᴴ`` with delays.
-
-    Parameters
-    ----------
-    model
-        Any vehicle whose inputs run on tracks 0 and 1 (single-track models use track 0).
-    spectrum
-        Cross-spectral matrix of the tracks.
-    speed_m_s
-        Speed, m/s (> 0).
-    outputs
-        Output names.
-    n
-        Spatial frequencies to evaluate, cycles/m (default the spectrum's own).
-
-    Returns
-    -------
-    (frequency_hz, psd)
-        ``f = V n``, Hz, ``(k,)``, and the one-sided PSD ``(o, k)`` in ``unit²/Hz``.
-    """
-    V = float(speed_m_s)
-    if not np.isfinite(V) or V <= 0:
-        raise ParameterError("speed", f"speed must be finite and > 0 m/s, got {speed_m_s!r}")
-    nn = spectrum.n if n is None else np.asarray(n, dtype=float)
-    S = spectrum.S if n is None else spectrum.at(nn)
-    f = V * nn
-    w = 2 * np.pi * f
-    Y = model.output_receptance(f, tuple(outputs))  # (k, o, m)
-    ph = kernels.delay_phases(w, model.input_offsets_m(), np.array([V]))[0]  # (k, m)
-    H = Y * ph[:, None, :]
-    Su = _input_cross(model, S) / V  # temporal: S(f) = S(n)/V
-    psd = np.einsum("kom,kmp,kop->ok", H, Su, np.conj(H)).real
-    return f, psd
-
-
-def mean_square(
-    model: VehicleModel,
-    spectrum: TwoTrackSpectrum,
-    speeds_m_s: float | Sequence[float] | np.ndarray,
-    outputs: Sequence[str],
-    *,
-    n: np.ndarray | None = None,
-    dn: np.ndarray | float | None = None,
-) -> np.ndarray:
-    """Mean square of outputs over the spectrum's band, ``Σ_n S_y(Vn) V Δn``, ``(o, V)``.
-
-    Uses :func:`roadvib.vehicle.kernels.weighted_power` with the track cross-spectral
-    matrix as ``cross_weights`` (any auto-spectra, complex cross-spectra).
-
-    Parameters
-    ----------
-    model, spectrum, outputs
-        As :func:`response_psd`.
-    speeds_m_s
-        Speed(s), m/s.
-    n
-        Spatial frequencies, cycles/m (default the spectrum's own, which must be uniform
-        unless ``dn`` is given).
-    dn
-        Weight ``Δn`` of each frequency, cycles/m (scalar or per frequency; default the
-        spacing of ``n``, rectangle rule, as in a discrete spectrum).
-    """
-    v = np.atleast_1d(np.asarray(speeds_m_s, dtype=float))
-    nn = spectrum.n if n is None else np.asarray(n, dtype=float)
-    S = spectrum.S if n is None else spectrum.at(nn)
-    if dn is None:
-        d = np.gradient(nn) if nn.size > 1 else np.ones(1)
-    else:
-        d = np.broadcast_to(np.asarray(dn, dtype=float), nn.shape)
-    outs = tuple(outputs)
-    tracks = np.asarray(model.input_tracks(), dtype=int)
-    _input_cross(model, S)  # checks the tracks
-    ng = int(tracks.max()) + 1
-    out = np.zeros((len(outs), v.size))
-    for i, V in enumerate(v):
-        f = V * nn
-        Y = model.output_receptance(f, outs)
-        # S(f) Δf = S(n)/V · V Δn = S(n) Δn
-        cw = (S[:ng, :ng] * d)[:, :, None, :]
-        out[:, i] = kernels.weighted_power(Y, 2 * np.pi * f, model.input_offsets_m(), np.array([V]), None,
-                                           input_groups=tracks, cross_weights=cw)[:, 0]
-    return out
-
-
-def track_width_m(model: VehicleModel) -> float | None:
-    """Distance between the left and right wheel paths of a vehicle, m: the mean of the
-    front and rear track widths of a full car (of the host of a seated vehicle); None for
-    planar models (one wheel path)."""
-    host = getattr(model, "host", None)
-    if isinstance(host, VehicleModel):
-        return track_width_m(host)
-    p = model.params
-    widths = [float(w) for a in ("front_track_m", "rear_track_m") if (w := getattr(p, a, None)) is not None]
-    return float(np.mean(widths)) if widths else None
 
 
 # ---------------------------------------------------------------------------- generator

@@ -8,7 +8,8 @@ and ``gd``/``Gd``), or a :class:`~roadvib.profile.base.Profile` (its PSD is esti
 At speed ``V`` a PSD ``Gd(n)`` (m³, ``n`` in cycles/m) gives the one-sided temporal PSD
 ``S(f; V) = Gd(f/V)/V`` (m²/Hz).
 
-Two wheel paths (full car, seated full car; :func:`track_inputs`): the inputs on track ``a``
+Two wheel paths (full car, seated full car; :func:`two_track_input`, for a vehicle
+:func:`roadvib.response.inputs.track_inputs`): the inputs on track ``a``
 and ``b`` are combined through the track cross-spectral matrix ``S_ab(n) = E[Z_a Z_b*]``
 (:mod:`roadvib.road.coherence`):
 
@@ -48,7 +49,6 @@ from roadvib.errors import ParameterError
 from roadvib.profile import Profile
 from roadvib.results import concise_repr
 from roadvib.standards import iso_8608
-from roadvib.vehicle.base import VehicleModel
 
 __all__ = [
     "COHERENCE_MODELS",
@@ -58,7 +58,7 @@ __all__ = [
     "check_band",
     "record_band_note",
     "road_spectrum",
-    "track_inputs",
+    "two_track_input",
 ]
 
 DEFAULT_BAND: tuple[float, float] = (0.01, 10.0)
@@ -378,51 +378,48 @@ def _model_gamma(coherence: str, width: float | None, waviness: float | None
     return lambda n: isotropic_coherence(n, width, waviness=waviness)
 
 
-def track_inputs(
+def two_track_input(
     road: Any,
-    model: VehicleModel,
     *,
     coherence: CoherenceModel | None = None,
     track_width_m: float | None = None,
     track: int = 0,
     band: tuple[float, float] = DEFAULT_BAND,
+    vehicle: str = "the vehicle",
 ) -> TrackInputs:
-    """The left/right input model of a two-track vehicle on a road (module notes).
+    """The left/right road input of a vehicle whose wheels run on two tracks (module notes).
 
     Parameters
     ----------
     road
         As :func:`road_spectrum`; a :class:`~roadvib.profile.base.Profile` with >= 2 tracks gives
         the measured spectra of tracks 0 and 1.
-    model
-        The vehicle (inputs on tracks 0 and 1).
     coherence
         ``None`` (automatic: ``"measured"`` for a profile with >= 2 tracks, ``"identical"``
         for a one-track profile, ``"isotropic"`` otherwise) or one of
         :data:`COHERENCE_MODELS`.
     track_width_m
-        Wheel-path distance for the isotropic model, m (default the vehicle's, see
-        :func:`roadvib.road.coherence.track_width_m`).
+        Wheel-path distance for the isotropic model, m (needed for it; a vehicle's is
+        :func:`roadvib.response.inputs.track_width_m`).
     track
         Profile track whose PSD feeds a model coherence.
     band
         Spatial band, cycles/m (PSD estimation and the waviness fit).
+    vehicle
+        Name of the vehicle, for the note and the messages.
     """
     from roadvib.road import coherence as _coh
 
     if coherence is not None and coherence not in COHERENCE_MODELS:
         raise ParameterError("coherence", f"unknown coherence model {coherence!r}; choose from "
                              f"{', '.join(COHERENCE_MODELS)}")
-    tracks = set(np.asarray(model.input_tracks(), dtype=int).tolist())
-    if not tracks <= {0, 1}:
-        raise ParameterError("vehicle", f"{model.name} has inputs on tracks other than 0 and 1")
     is_profile = isinstance(road, Profile)
     multi = is_profile and road.n_tracks >= 2
     note = ""
     if coherence is None:
         coherence = "measured" if multi else ("identical" if is_profile else "isotropic")
         if is_profile and not multi:
-            note = (f"profile {road.name or ''!s} has one track: both wheel paths of {model.name} run on it "
+            note = (f"profile {road.name or ''!s} has one track: both wheel paths of {vehicle} run on it "
                     "(coherence 1, roll and other left/right differences not excited)").replace("  ", " ")
     if coherence == "measured":
         if not multi:
@@ -444,9 +441,9 @@ def track_inputs(
     spec = road_spectrum(road, track=track, band=band)
     width = waviness = None
     if coherence == "isotropic":
-        width = _coh.track_width_m(model) if track_width_m is None else float(track_width_m)
+        width = None if track_width_m is None else float(track_width_m)
         if width is None or not width > 0:
-            raise ParameterError("track_width_m", f"{model.name} has no track width: give track_width_m")
+            raise ParameterError("track_width_m", f"{vehicle} has no track width: give track_width_m")
         lo, hi = spec.support
         waviness = _fitted_waviness(spec, (max(band[0], lo), min(band[1], hi)))
     return TrackInputs(str(coherence), (spec, spec), _model_gamma(coherence, width, waviness), width,

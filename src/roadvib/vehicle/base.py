@@ -369,13 +369,15 @@ class VehicleModel(ABC):
         Returns
         -------
         FRF
-            With ``values`` of shape ``(o, V, f)``.
+            With the receptance to each input ``(o, m, f)`` and ``values`` (the sum over the
+            inputs with their delays) of shape ``(o, V, f)``.
 
         Notes
         -----
         ``H(iω, V) = Y(iω) [e^{−iω x_1/V}, …]ᵀ`` with ``Y = D (K − ω²M + iωC)⁻¹ (Ku + iωCu)``
         (Barbosa 2012, eqs. 11–14, corrected in ``docs/method.md`` §2). Inputs on different
-        tracks (full car) are not summed here: use :mod:`roadvib.response.spectral` for them.
+        tracks (full car) combine through the road's cross-spectrum:
+        :mod:`roadvib.response.power`.
         """
         f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
         v = np.atleast_1d(np.asarray(speeds_m_s, dtype=float))
@@ -391,16 +393,4 @@ class VehicleModel(ABC):
                                          + 3 * n_dof**2),
                          parameter="frequency_hz (CLI --points)", what="frequency points",
                          hint=f"with {v.size} speed(s), fewer frequencies")
-        Y = self.output_receptance(f, outputs)  # (f, o, m)
-        from roadvib.vehicle import kernels  # numba: imported where used
-
-        ph = kernels.delay_phases(2 * np.pi * f, self.input_offsets_m(), v)  # (V, f, m)
-        H = np.einsum("fom,vfm->ovf", Y, ph)
-        units = []
-        for o in outputs:
-            u = self.output_unit(o)
-            units.append(f"({u})/m")
-        if kind == "inertance":
-            H = H * (2 * np.pi * f) ** 2
-            units = [f"({u})/s²" for u in units]
-        return FRF(f, v, outputs, H, kind, tuple(units), self._name)
+        return FRF.from_model(self, f, v, outputs, kind=kind)

@@ -2,7 +2,8 @@
 
 For design-space maps (tuning) and sensitivity studies: the receptances of many
 variants of one model are solved in one batched call, and any number of speeds is
-then a few matrix products (:func:`roadvib.vehicle.kernels.weighted_power`).
+then a few matrix products (:class:`~roadvib.vehicle.frf.FRF` with leading parameter-set
+axes and :func:`roadvib.response.power.band_rms`).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from roadvib.errors import ParameterError
 from roadvib.vehicle import kernels
 from roadvib.vehicle.base import VehicleModel
 
-__all__ = ["batch_output_receptance", "batch_weighted_power", "stack_matrices"]
+__all__ = ["batch_output_receptance", "stack_matrices"]
 
 
 def stack_matrices(models: Sequence[VehicleModel]) -> tuple[np.ndarray, ...]:
@@ -44,29 +45,3 @@ def batch_output_receptance(
     per = [m.output_matrices(outputs) for m in models]
     Dq, Dv, Du, Dw = (np.stack([p[i] for p in per]) for i in range(4))
     return kernels.output_receptance(M, C, K, Ku, Cu, w, Dq, Dv, Du, Dw, per[0][4])
-
-
-def batch_weighted_power(
-    models: Sequence[VehicleModel],
-    frequency_hz: np.ndarray,
-    speeds_m_s: np.ndarray,
-    outputs: Sequence[str],
-    weights: np.ndarray,
-) -> np.ndarray:
-    """``Σ_f W(V, f) |H_o(f, V)|²`` for every model, output and speed: ``(P, o, V)``.
-
-    With ``W = S(f; V) Δf`` (one-sided road PSD at speed V times the frequency step) this
-    is the mean square response. All inputs must run on one track (delayed copies).
-    """
-    Y = batch_output_receptance(models, frequency_hz, outputs)
-    w = 2 * np.pi * np.asarray(frequency_hz, dtype=float)
-    v = np.atleast_1d(np.asarray(speeds_m_s, dtype=float))
-    out = np.empty((len(models), Y.shape[-2], v.size))
-    # models sharing their axle geometry share the delay matrices: one call per geometry
-    groups: dict[bytes, list[int]] = {}
-    for i, m in enumerate(models):
-        groups.setdefault(np.asarray(m.input_offsets_m(), dtype=float).tobytes(), []).append(i)
-    for idx in groups.values():
-        Yg = Y if len(idx) == len(models) else Y[idx]  # one geometry: no copy
-        out[idx] = kernels.weighted_power(Yg, w, models[idx[0]].input_offsets_m(), v, weights)
-    return out
