@@ -1,0 +1,163 @@
+"""The spectral power kernel (roadvib.response.power) against independent references: a
+brute-force per-input double sum, the half car on identical tracks, and the trapezoidal
+integral of the PSD."""
+
+import numpy as np
+import pytest
+
+from roadvib.errors import ParameterError
+from roadvib.response.power import band_rms, clipped_trapezoid_weights, output_spectra
+from roadvib.response.spectral import response
+from roadvib.vehicle import builtin_vehicle
+from roadvib.vehicle.frf import FRF
+
+
+def random_frf(rng, *, n_out=3, n_in=4, n_tracks=2, speeds=(7.0, 19.0, 31.0), n_f=60, lead=()):
+    f = np.sort(rng.uniform(0.2, 30.0, n_f))
+    Y = rng.standard_normal((*lead, n_out, n_in, n_f)) + 1j * rng.standard_normal((*lead, n_out, n_in, n_f))
+    x = np.concatenate([[0.0], np.sort(rng.uniform(0.1, 5.0, n_in - 1))])
+    tracks = np.arange(n_in) % n_tracks
+    return FRF(f, np.array(speeds), tuple(f"o{i}" for i in range(n_out)), Y, x, tracks)
+
+
+def random_csd(rng, g, n_v, n_f):
+    """Hermitian, positive semi-definite ``A Aᴴ`` at every speed and frequency, (g, g, V, f)."""
+    A = rng.standard_normal((n_v, n_f, g, g)) + 1j * rng.standard_normal((n_v, n_f, g, g))
+    S = A @ np.conj(np.swapaxes(A, -1, -2))
+    return np.moveaxis(S, (0, 1), (2, 3))
+
+
+def brute_force_psd(frf, csd):
+    """``Σ_j Σ_k H_j S_{t_j t_k} H_k*`` with ``H_j = Y_j exp(−2πi f x_j / V)``, by loops."""
+    Y, f, v = frf.receptance, frf.frequency_hz, frf.speeds_m_s
+    o, m = Y.shape[-3:-1]
+    out = np.zeros((*Y.shape[:-3], o, v.size, f.size), dtype=complex)
+    for iv, V in enumerate(v):
+        H = [Y[..., :, j, :] * np.exp(-2j * np.pi * f * frf.input_offsets_m[j] / V) for j in range(m)]
+        for j in range(m):
+            for k in range(m):
+                s = csd[frf.input_tracks[j], frf.input_tracks[k], iv]
+                out[..., iv, :] += H[j] * s * np.conj(H[k])
+    assert np.max(np.abs(out.imag)) <= 1e-9 * np.max(np.abs(out.real))
+    return out.real
+
+
+def trapezoid_on_band(f, g, lo, hi):
+    """∫_lo^hi of the piecewise-linear interpolant of ``g`` on ``f`` (independent of the
+    kernel's weights): the edges interpolated, then the trapezoid rule."""
+    inside = (f > lo) & (f < hi)
+    x = np.concatenate([[lo], f[inside], [hi]])
+    y = np.concatenate([[np.interp(lo, f, g)], g[inside], [np.interp(hi, f, g)]])
+    return np.trapezoid(y, x)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_spectra_equal_the_per_input_double_sum(seed):
+    rng = np.random.default_rng(seed)
+    frf = random_frf(rng)
+    csd = random_csd(rng, 2, 3, frf.frequency_hz.size)
+    ref = brute_force_psd(frf, csd)
+    np.testing.assert_allclose(output_spectra(frf, csd), ref, rtol=1e-10, atol=1e-12 * np.abs(ref).max())
+    # a PSD: every track that PSD, different tracks uncorrelated (S_ab = δ_ab S)
+    S = rng.uniform(0.1, 1.0, (3, frf.frequency_hz.size))
+    diag = np.zeros_like(csd)
+    diag[0, 0] = diag[1, 1] = S
+    ref = brute_force_psd(frf, diag)
+    np.testing.assert_allclose(output_spectra(frf, S), ref, rtol=1e-10, atol=1e-12 * np.abs(ref).max())
+
+
+@pytest.mark.parametrize("seed", [3, 4])
+def test_rms_equals_the_trapezoid_integral_of_the_brute_force_psd(seed):
+    rng = np.random.default_rng(seed)
+    frf = random_frf(rng)
+    f, v = frf.frequency_hz, frf.speeds_m_s
+    csd = random_csd(rng, 2, v.size, f.size)
+    lo, hi = rng.uniform(f[2], f[10], v.size), rng.uniform(f[-10], f[-2], v.size)
+    w2 = rng.uniform(0.0, 2.0, f.size)
+    psd = brute_force_psd(frf, csd)
+    got = band_rms(frf, csd, (lo, hi), weighting=w2)
+    for i in range(v.size):
+        ref = [trapezoid_on_band(f, w2 * psd[o, i], lo[i], hi[i]) for o in range(psd.shape[0])]
+        np.testing.assert_allclose(got[:, i] ** 2, ref, rtol=1e-10)
+    # default band: the plain trapezoid rule over the whole grid
+    np.testing.assert_allclose(band_rms(frf, csd) ** 2, np.trapezoid(psd, f, axis=-1), rtol=1e-10)
+
+
+def test_parameter_sets_on_leading_axes():
+    rng = np.random.default_rng(5)
+    frf = random_frf(rng, lead=(4,))
+    csd = random_csd(rng, 2, 3, frf.frequency_hz.size)
+    psd, rms = output_spectra(frf, csd), band_rms(frf, csd)
+    assert psd.shape == (4, 3, 3, frf.frequency_hz.size) and rms.shape == (4, 3, 3)
+    for p in range(4):
+        one = FRF(frf.frequency_hz, frf.speeds_m_s, frf.outputs, frf.receptance[p], frf.input_offsets_m,
+                  frf.input_tracks)
+        np.testing.assert_allclose(psd[p], brute_force_psd(one, csd), rtol=1e-10, atol=1e-12 * np.abs(psd).max())
+        np.testing.assert_allclose(rms[p], band_rms(one, csd), rtol=1e-12)
+
+
+@pytest.mark.parametrize("name", ["fullcar_barbosa2012", "fullcar_sedan"])
+def test_identical_tracks_give_the_half_car_equivalent(name):
+    car = builtin_vehicle(name)
+    half = car.half_car_equivalent()
+    f = np.geomspace(0.3, 40.0, 500)
+    v = np.array([12.0, 27.0])
+    S = 1e-5 / (1 + f[None, :] / v[:, None]) ** 2 / v[:, None]  # any PSD, (V, f)
+    identical = np.broadcast_to(S, (2, 2, *S.shape)).astype(complex)
+    outs = ["heave_acceleration", "pitch_acceleration", "heave"]
+    full = car.frf(f, v, outs)
+    ref_frf = half.frf(f, v, outs)
+    explicit = np.abs(ref_frf.values) ** 2 * S  # |Σ_j H_j|² S of the half car
+    np.testing.assert_allclose(output_spectra(full, identical), explicit, rtol=1e-8, atol=1e-14)
+    np.testing.assert_allclose(output_spectra(ref_frf, S), explicit, rtol=1e-12)
+    band = (v * 0.02, v * 2.0)
+    np.testing.assert_allclose(band_rms(full, identical, band), band_rms(ref_frf, S, band), rtol=1e-8)
+    # no roll on identical tracks; with independent tracks the roll is excited
+    roll = car.frf(f, v, ["roll_acceleration"])
+    # (the mean square cancels to round-off, ~1e-16 of the independent one: RMS ~1e-8)
+    assert np.all(band_rms(roll, identical, band) < 1e-6 * band_rms(roll, S, band))
+
+
+def test_response_rms_is_the_trapezoid_integral_of_its_psd():
+    """Parseval on the response grid: RMS² from the kernel against the trapezoid integral of
+    the kept PSD between each speed's band edges (one- and two-track vehicles)."""
+    for vehicle in ("barbosa2012", "fullcar_sedan"):
+        r = response("C", [15.0, 30.0], vehicle=vehicle, outputs=["heave_acceleration", "pitch"],
+                     points_per_decade=200)
+        n1, n2 = r.band_cycles_per_m
+        for k, v in enumerate(r.speeds_m_s):
+            for i in range(len(r.outputs)):
+                ref = trapezoid_on_band(r.frequency_hz, r.psd[i, k], v * n1, v * n2)
+                assert r.rms[i, k] ** 2 == pytest.approx(ref, rel=1e-10)
+
+
+def test_inertance_kind_scales_by_omega_squared():
+    car = builtin_vehicle("barbosa2012")
+    f = np.geomspace(0.5, 20.0, 300)
+    rec = car.frf(f, 20.0, ["heave"])
+    ine = car.frf(f, 20.0, ["heave"], kind="inertance")
+    S = np.full(f.size, 1e-6)
+    np.testing.assert_allclose(output_spectra(ine, S), output_spectra(rec, S) * (2 * np.pi * f) ** 4, rtol=1e-12)
+    acc = car.frf(f, 20.0, ["heave_acceleration"])
+    np.testing.assert_allclose(band_rms(ine, S), band_rms(acc, S), rtol=1e-10)
+
+
+def test_clipped_trapezoid_is_exact_for_piecewise_linear_integrands():
+    rng = np.random.default_rng(6)
+    f = np.sort(rng.uniform(0.0, 10.0, 40))
+    g = rng.standard_normal(f.size)
+    lo, hi = np.array([f[3] + 0.3 * (f[4] - f[3]), f[0]]), np.array([f[30] + 0.6 * (f[31] - f[30]), f[-1]])
+    w = clipped_trapezoid_weights(f, lo, hi)
+    for i in range(2):
+        assert w[i] @ g == pytest.approx(trapezoid_on_band(f, g, lo[i], hi[i]), rel=1e-12)
+
+
+def test_bad_road_input_is_a_parameter_error():
+    rng = np.random.default_rng(7)
+    frf = random_frf(rng)
+    with pytest.raises(ParameterError, match="road_csd"):
+        output_spectra(frf, np.ones(frf.frequency_hz.size + 1))
+    with pytest.raises(ParameterError, match="road_csd"):
+        band_rms(frf, np.ones((1, 1, frf.frequency_hz.size)))  # one track for a vehicle on two
+    with pytest.raises(ParameterError, match="weighting"):
+        band_rms(frf, np.ones(frf.frequency_hz.size), weighting=np.ones(3))
