@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from roadvib.response.power import band_rms
 from roadvib.vehicle import (
     HalfCar,
     HalfCarParams,
@@ -11,7 +12,6 @@ from roadvib.vehicle import (
     kernels,
     load_vehicle,
 )
-from roadvib.response.power import band_rms
 from roadvib.vehicle.frf import FRF
 from roadvib.vehicle.sweep import batch_output_receptance
 

@@ -49,9 +49,9 @@ import numpy as np
 
 from roadvib.errors import AnalysisError, ParameterError
 from roadvib.limits import check_allocation
-from roadvib.results import concise_repr
 from roadvib.response.inputs import track_inputs
 from roadvib.response.power import band_rms, clipped_trapezoid_weights, output_spectra
+from roadvib.results import concise_repr
 from roadvib.road.input_spectrum import (
     DEFAULT_BAND,
     CoherenceModel,

@@ -251,7 +251,6 @@ def weighted_power(
     weights: np.ndarray | None,
     *,
     input_groups: np.ndarray | None = None,
-    coherence: np.ndarray | None = None,
     cross_weights: np.ndarray | None = None,
 ) -> np.ndarray:
     """``Σ_f W(V, f) |Σ_j Y_j(f) e^{−iω_f x_j/V}|²`` for every parameter set, output and speed.
@@ -276,13 +275,11 @@ def weighted_power(
     weights
         ``W``, shape ``(V, f)`` (or ``(f,)`` for the same weight at every speed).
     input_groups
-        Track index of each input (inputs on different tracks are combined through
-        ``coherence``); default: every input on track 0 (fully coherent, delayed copies).
-    coherence
-        Real coherence-like factor ``γ_ab(f; V)`` between tracks, shape ``(V, f)``, used for
-        pairs of inputs on different tracks (the real part of the normalised cross-spectrum).
+        Track index of each input; with ``weights``, inputs on different tracks are
+        uncorrelated (their pairs add nothing); default: every input on track 0 (fully
+        coherent, delayed copies).
     cross_weights
-        General form replacing ``weights`` and ``coherence``: complex ``W_ab(V, f)`` for
+        General form replacing ``weights``: complex ``W_ab(V, f)`` for
         every pair of tracks, shape ``(g, g, V, f)`` (Hermitian in ``a, b``; ``g`` tracks
         numbered by ``input_groups``), e.g. the track cross-spectral matrix
         ``S_ab(f; V) = E[Z_a Z_b*]`` times ``Δf``. The pair ``j, k`` then adds
@@ -317,30 +314,29 @@ def weighted_power(
     if weights is None:
         raise ValueError("weights are needed unless cross_weights is given")
     W = np.broadcast_to(np.asarray(weights, dtype=float), (v.size, w.size))
-    # every distinct (offset difference, same track or not) is one block of weights over
+    # every distinct offset difference between inputs on one track is one block of weights over
     # frequency; the pair products of all input pairs are written next to each other so
     # that the sum over pairs, frequencies and the speed sweep is ONE matrix product
     # (B·o, blocks·f) @ (blocks·f, V)
-    slots: dict[tuple[float, bool], tuple[int, int]] = {}
+    slots: dict[float, tuple[int, int]] = {}
     pairs = []
     for j in range(m):
         for k in range(j, m):
-            cross = bool(groups[j] != groups[k])
-            if cross and coherence is None:
+            if groups[j] != groups[k]:
                 continue
             dx = float(x[j] - x[k])
-            if (dx, cross) not in slots:
-                n_used = 2 * len(slots) - sum(1 for d, _ in slots if d == 0.0)
-                slots[dx, cross] = (n_used, -1 if dx == 0.0 else n_used + 1)
-            pairs.append((j, k, *slots[dx, cross], 1.0 if j == k else 2.0))
+            if dx not in slots:
+                n_used = 2 * len(slots) - sum(1 for d in slots if d == 0.0)
+                slots[dx] = (n_used, -1 if dx == 0.0 else n_used + 1)
+            pairs.append((j, k, *slots[dx], 1.0 if j == k else 2.0))
     if not pairs:
         return out
     lead = Y.shape[:-3]
     nf, no = Y.shape[-3], Y.shape[-2]
     n_blocks = max(max(r, i) for _, _, r, i, _ in pairs) + 1
     blocks = np.empty((n_blocks, nf, v.size))  # the weights of each block, (f, V)
-    for (dx, cross), (r, i) in slots.items():
-        Wjk = (W * coherence if cross else W).T
+    for dx, (r, i) in slots.items():
+        Wjk = W.T
         if i < 0:
             blocks[r] = Wjk
         else:
