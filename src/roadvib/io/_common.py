@@ -95,6 +95,13 @@ def build_profile(
         if x is None:
             return Profile.from_arrays(z, dx, start=start, track_names=list(track_names),
                                        name=name, metadata=metadata)
+        if resample_dx is None and fill_gaps is None:
+            # gaps refused or kept: the grid stays (start, dx) exactly, as the streaming
+            # reader (roadvib.io.stream) gives it
+            apply_gaps(x, z, path=path, where=where, track_names=track_names, fill_gaps=None,
+                       on_gaps=on_gaps)
+            return Profile.from_arrays(z, dx, start=start, track_names=list(track_names),
+                                       name=name, metadata=metadata)
         return _finish(x, z, uniform, path=path, where=where, track_names=track_names,
                        name=name, metadata=metadata, resample_dx=resample_dx,
                        fill_gaps=fill_gaps, on_gaps=on_gaps)
@@ -138,16 +145,24 @@ def check_distances(x: np.ndarray, *, path: str | Path | None,
     return bool(step.max() <= 1e-6 * mean)
 
 
-def _finish(x: np.ndarray, z: np.ndarray, uniform: bool, *, path: str | Path | None,
-            where: str, track_names: Sequence[str], name: str, metadata: dict[str, Any],
-            resample_dx: float | None, fill_gaps: float | None, on_gaps: str) -> Profile:
+def apply_gaps(x: np.ndarray, z: np.ndarray, *, path: str | Path | None, where: str,
+               track_names: Sequence[str], fill_gaps: float | None, on_gaps: str
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`roadvib.profile.quality.handle_gaps` with its refusal as InputFileError."""
     try:
-        x, z = handle_gaps(x, z, tuple(track_names), fill_gaps=fill_gaps, on_gaps=on_gaps,
+        return handle_gaps(x, z, tuple(track_names), fill_gaps=fill_gaps, on_gaps=on_gaps,
                            where=where)
     except ValueError as exc:
         if isinstance(exc, ParameterError):
             raise
         raise InputFileError(path, str(exc)) from None
+
+
+def _finish(x: np.ndarray, z: np.ndarray, uniform: bool, *, path: str | Path | None,
+            where: str, track_names: Sequence[str], name: str, metadata: dict[str, Any],
+            resample_dx: float | None, fill_gaps: float | None, on_gaps: str) -> Profile:
+    x, z = apply_gaps(x, z, path=path, where=where, track_names=track_names,
+                      fill_gaps=fill_gaps, on_gaps=on_gaps)
     if fill_gaps is not None:
         metadata["gaps_filled_up_to_m"] = float(fill_gaps)
     if resample_dx is None and uniform:

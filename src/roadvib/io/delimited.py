@@ -199,26 +199,40 @@ def _parse_slow(path: Path, info: dict[str, Any], decimal: str, comment: str
                 ) -> tuple[np.ndarray, np.ndarray]:
     """Line-by-line parser: returns (values (nrows, ncols), line numbers) or raises
     InputFileError naming the line."""
-    delim = info["delimiter"]
     ncol = info["n_columns"]
     start = info["first_data_line"]
-    rows: list[list[float]] = []
-    line_nos: list[int] = []
     try:
         with _open_text(path) as fh:
             text_lines = fh.readlines()
     except UnicodeDecodeError as exc:
         raise InputFileError(path, f"not a text file (undecodable byte at offset {exc.start})") from None
-    last_no = len(text_lines)
-    for i in range(start - 1, last_no):
-        s = text_lines[i].strip()
+    rows, line_nos = parse_rows(text_lines[start - 1 :], start, path=path,
+                                delimiter=info["delimiter"], n_columns=ncol, decimal=decimal,
+                                comment=comment, last_line=len(text_lines))
+    if not rows:
+        raise InputFileError(path, "no data lines")
+    return np.asarray(rows, dtype=float).reshape(len(rows), ncol), np.asarray(line_nos)
+
+
+def parse_rows(lines: Sequence[str], first_line: int, *, path: Path, delimiter: str | None,
+               n_columns: int, decimal: str, comment: str, last_line: int | None
+               ) -> tuple[list[list[float]], list[int]]:
+    """Parse text lines (the first is line ``first_line`` of the file) into rows of
+    numbers and their line numbers, skipping blank and comment lines; InputFileError
+    naming the line on a wrong column count or a cell that is not a number (``last_line``:
+    the file's last line number, for the truncation hint)."""
+    rows: list[list[float]] = []
+    line_nos: list[int] = []
+    for j, raw in enumerate(lines):
+        no = first_line + j
+        s = raw.strip()
         if not s or (comment and s.startswith(comment)):
             continue
-        cells = _tokens(s, delim)
-        if len(cells) != ncol:
-            hint = " (file truncated?)" if i + 1 == last_no and len(cells) < ncol else ""
+        cells = _tokens(s, delimiter)
+        if len(cells) != n_columns:
+            hint = " (file truncated?)" if no == last_line and len(cells) < n_columns else ""
             raise InputFileError(
-                path, f"{len(cells)} column(s) where the file has {ncol}{hint}", line=i + 1
+                path, f"{len(cells)} column(s) where the file has {n_columns}{hint}", line=no
             )
         try:
             rows.append([_to_float(c, decimal) for c in cells])
@@ -227,11 +241,9 @@ def _parse_slow(path: Path, info: dict[str, Any], decimal: str, comment: str
             hint = ""
             if decimal == "." and re.fullmatch(r"[-+]?\d+,\d+", bad.strip()):
                 hint = " (decimal comma? use decimal=',' / CLI --decimal-comma)"
-            raise InputFileError(path, f"not a number: {bad!r}{hint}", line=i + 1) from None
-        line_nos.append(i + 1)
-    if not rows:
-        raise InputFileError(path, "no data lines")
-    return np.asarray(rows, dtype=float).reshape(len(rows), ncol), np.asarray(line_nos)
+            raise InputFileError(path, f"not a number: {bad!r}{hint}", line=no) from None
+        line_nos.append(no)
+    return rows, line_nos
 
 
 def _arrow_to_numpy(col: Any) -> np.ndarray:
@@ -591,6 +603,16 @@ def read_delimited(
     n_missing = int(np.count_nonzero(~np.isfinite(z)))
     if n_missing:
         meta["missing_samples"] = n_missing
+    if dcol is None and resample_dx is None:
+        # a given spacing: the grid is (start, dx) exactly
+        del x
+        return build_profile(
+            None, z, grid=(float(start), float(dx)), path=path, track_names=tnames,  # type: ignore[arg-type]
+            name=name if name is not None else path.stem, metadata=meta,
+            resample_dx=None, fill_gaps=fill_gaps, on_gaps=on_gaps,
+            check_plausibility=check_plausibility, line_of_row=finder,
+            declared_units=[u for _, u in z_units],
+        )
     if dcol is not None and n >= 2 and resample_dx is None and check_distances(
         x, path=path, line_of_row=finder
     ):

@@ -56,7 +56,11 @@ __all__ = [
     "check_magnitudes",
     "check_roughness",
     "estimate_iri",
+    "iri_window",
+    "judge_magnitudes",
+    "judge_roughness",
     "likely_unit",
+    "slope_pairs",
 ]
 
 #: Median |Δz|/Δx above this (declared in metres) means the unit is wrong.
@@ -156,18 +160,28 @@ def estimate_iri(z: np.ndarray, dx: float) -> float:
     return _iri_and_worst_stretch(z, dx)[0]
 
 
-def _iri_and_worst_stretch(z: np.ndarray, dx: float) -> tuple[float, float, float]:
+def iri_window(n: int) -> tuple[int, int]:
+    """First and stop index of the samples of an ``n``-sample track that the roughness
+    guard analyses (at most 200 000 contiguous samples from the middle)."""
+    i0 = max(0, (n - _SAMPLES_FOR_IRI) // 2)
+    return i0, min(n, i0 + _SAMPLES_FOR_IRI)
+
+
+def _iri_and_worst_stretch(z: np.ndarray, dx: float, *, n_total: int | None = None
+                           ) -> tuple[float, float, float]:
     """IRI (m/km) as :func:`estimate_iri`, the largest IRI (m/km) of any
     :data:`IRI_CEILING_STRETCH_M` window of the same samples, and that window's start
-    (m from the first sample of ``z``); ``nan`` as :func:`estimate_iri`."""
+    (m from the first sample of ``z``); ``nan`` as :func:`estimate_iri`. With
+    ``n_total``, ``z`` is already the window (:func:`iri_window`) of a track of that many
+    samples (a streaming reader)."""
     from roadvib.road.roughness import rectified_slope
 
     nan = (float("nan"),) * 3
-    n = z.size
+    n = z.size if n_total is None else n_total
     if dx > 1.0 or n * dx < IRI_MIN_LENGTH_M:
         return nan
-    i0 = max(0, (n - _SAMPLES_FOR_IRI) // 2)
-    w = np.array(z[i0 : i0 + _SAMPLES_FOR_IRI], dtype=float)
+    i0, i1 = iri_window(n)
+    w = np.array(z[i0:i1] if n_total is None else z, dtype=float)
     ok = np.isfinite(w)
     if ok.sum() < max(10, w.size // 2):
         return nan
@@ -236,51 +250,63 @@ def check_roughness(z: np.ndarray, dx: float, *, path: str | Path | None,
         and the override.
     """
     for k, row in enumerate(z):
-        name = track_names[k] if k < len(track_names) else f"track {k + 1}"
-        unit = units[k] if k < len(units) else "m"
         spike, at = _max_second_difference(row)
         r, worst, at_worst = _iri_and_worst_stretch(row, dx)
-        guess = likely_unit(r, unit) if np.isfinite(r) else None
-        if np.isfinite(r) and r > IRI_CEILING_M_PER_KM:
-            ceiling = f"real roads stay below {IRI_CEILING_M_PER_KM:g} m/km"
-            if units_in_file:
-                raise ImplausibleProfileError(
-                    path, f"track {name!r}: IRI {r:.4g} m/km: the file's own values (the format "
-                    f"stores metres) are implausible for a paved road ({ceiling}): corrupt data "
-                    "or an off-road test course")
-            hint = ""
-            if guess is not None and guess[0] != unit:
-                hint = (f"; read in {_WORDS[guess[0]]} it would be {guess[1]:.3g} m/km: give "
-                        f"elevation_unit='{guess[0]}' (CLI --elevation-unit {guess[0]})")
+        judge_roughness(k, spike, at, r, worst, at_worst, dx=dx, path=path, units=units,
+                        track_names=track_names, start=start, units_in_file=units_in_file)
+
+
+def judge_roughness(k: int, spike: float, at: int, r: float, worst: float, at_worst: float,
+                    *, dx: float, path: str | Path | None, units: Sequence[str],
+                    track_names: Sequence[str], start: float = 0.0,
+                    units_in_file: bool = False) -> None:
+    """The verdict of :func:`check_roughness` on track ``k`` from its figures: largest
+    second difference ``spike`` (m) at sample ``at``, IRI ``r`` and worst stretch IRI
+    ``worst`` (m/km) starting ``at_worst`` m after the first sample (a streaming reader
+    computes them chunk by chunk). Raises :class:`ImplausibleProfileError`."""
+    name = track_names[k] if k < len(track_names) else f"track {k + 1}"
+    unit = units[k] if k < len(units) else "m"
+    guess = likely_unit(r, unit) if np.isfinite(r) else None
+    if np.isfinite(r) and r > IRI_CEILING_M_PER_KM:
+        ceiling = f"real roads stay below {IRI_CEILING_M_PER_KM:g} m/km"
+        if units_in_file:
             raise ImplausibleProfileError(
-                path, f"track {name!r}: IRI {r:.4g} m/km with elevations in {unit} is no road "
-                f"({ceiling}){hint}; or the data is corrupt or an off-road test course")
-        if np.isfinite(worst) and worst > IRI_CEILING_M_PER_KM:
-            where = (f"IRI {worst:.4g} m/km over the {IRI_CEILING_STRETCH_M:g} m from "
-                     f"{start + at_worst:.6g} m (whole track {r:.3g} m/km)")
-            if units_in_file:
-                cause = ("the file's own values (the format stores metres) are implausible "
-                         "for a paved road")
-                causes = "corrupt data or an off-road test course"
-            else:
-                cause = f"with elevations in {unit} is no road"
-                causes = "corrupt data, a wrong elevation unit or an off-road test course"
-            raise ImplausibleProfileError(
-                path, f"track {name!r}: {where}: {cause} (no {IRI_CEILING_STRETCH_M:g} m of "
-                f"real road exceeds {IRI_CEILING_M_PER_KM:g} m/km): {causes}")
-        if spike > SPIKE_CEILING_M:
-            cause = ("corrupt data or a test surface" if units_in_file
-                     else "corrupt data or a wrong elevation unit")
-            raise ImplausibleProfileError(
-                path, f"track {name!r}: a spike of {spike:.4g} m at {start + at * dx:.6g} m "
-                f"(second difference of neighbouring samples; no road feature exceeds "
-                f"{SPIKE_CEILING_M:g} m): {cause}")
-        if (not units_in_file and np.isfinite(r) and 0 < r < IRI_FLOOR_M_PER_KM
-                and _UNITS.get(unit, 1.0) < 1.0 and guess is not None and guess[0] != unit):
-            raise ImplausibleProfileError(
-                path, f"track {name!r}: IRI {r:.3g} m/km with elevations in {unit} is smoother "
-                f"than any road; read in {_WORDS[guess[0]]} it would be {guess[1]:.3g} m/km: "
-                f"give elevation_unit='{guess[0]}' (CLI --elevation-unit {guess[0]})")
+                path, f"track {name!r}: IRI {r:.4g} m/km: the file's own values (the format "
+                f"stores metres) are implausible for a paved road ({ceiling}): corrupt data "
+                "or an off-road test course")
+        hint = ""
+        if guess is not None and guess[0] != unit:
+            hint = (f"; read in {_WORDS[guess[0]]} it would be {guess[1]:.3g} m/km: give "
+                    f"elevation_unit='{guess[0]}' (CLI --elevation-unit {guess[0]})")
+        raise ImplausibleProfileError(
+            path, f"track {name!r}: IRI {r:.4g} m/km with elevations in {unit} is no road "
+            f"({ceiling}){hint}; or the data is corrupt or an off-road test course")
+    if np.isfinite(worst) and worst > IRI_CEILING_M_PER_KM:
+        where = (f"IRI {worst:.4g} m/km over the {IRI_CEILING_STRETCH_M:g} m from "
+                 f"{start + at_worst:.6g} m (whole track {r:.3g} m/km)")
+        if units_in_file:
+            cause = ("the file's own values (the format stores metres) are implausible "
+                     "for a paved road")
+            causes = "corrupt data or an off-road test course"
+        else:
+            cause = f"with elevations in {unit} is no road"
+            causes = "corrupt data, a wrong elevation unit or an off-road test course"
+        raise ImplausibleProfileError(
+            path, f"track {name!r}: {where}: {cause} (no {IRI_CEILING_STRETCH_M:g} m of "
+            f"real road exceeds {IRI_CEILING_M_PER_KM:g} m/km): {causes}")
+    if spike > SPIKE_CEILING_M:
+        cause = ("corrupt data or a test surface" if units_in_file
+                 else "corrupt data or a wrong elevation unit")
+        raise ImplausibleProfileError(
+            path, f"track {name!r}: a spike of {spike:.4g} m at {start + at * dx:.6g} m "
+            f"(second difference of neighbouring samples; no road feature exceeds "
+            f"{SPIKE_CEILING_M:g} m): {cause}")
+    if (not units_in_file and np.isfinite(r) and 0 < r < IRI_FLOOR_M_PER_KM
+            and _UNITS.get(unit, 1.0) < 1.0 and guess is not None and guess[0] != unit):
+        raise ImplausibleProfileError(
+            path, f"track {name!r}: IRI {r:.3g} m/km with elevations in {unit} is smoother "
+            f"than any road; read in {_WORDS[guess[0]]} it would be {guess[1]:.3g} m/km: "
+            f"give elevation_unit='{guess[0]}' (CLI --elevation-unit {guess[0]})")
 
 
 def check_magnitudes(x: np.ndarray | None, z: np.ndarray, *, path: str | Path | None,
@@ -291,6 +317,31 @@ def check_magnitudes(x: np.ndarray | None, z: np.ndarray, *, path: str | Path | 
     with np.errstate(invalid="ignore"):
         hi = np.fmax.reduce(z, axis=None) if z.size else np.nan
         lo = np.fmin.reduce(z, axis=None) if z.size else np.nan
+    n = z.shape[-1]
+    idx = slope_pairs(n)
+    dz = [np.abs(row[idx + 1] - row[idx]) for row in z] if idx is not None else None
+    dxs = None
+    if idx is not None:
+        dxs = x[idx + 1] - x[idx] if x is not None else np.full(idx.size, float(dx or 1.0))
+    judge_magnitudes(float(hi), float(lo), dz, dxs, path=path, units=units)
+
+
+def slope_pairs(n: int) -> np.ndarray | None:
+    """Indices ``i`` of the neighbour pairs ``(i, i + 1)`` whose slopes
+    :func:`check_magnitudes` takes (at most 200 000 evenly spread), ``None`` below 3
+    samples."""
+    if n < 3:
+        return None
+    return np.arange(0, n - 1, max(1, (n - 1) // 200_000), dtype=np.intp)
+
+
+def judge_magnitudes(hi: float, lo: float, dz: Sequence[np.ndarray] | None,
+                     dxs: np.ndarray | None, *, path: str | Path | None,
+                     units: Sequence[str]) -> None:
+    """The verdict of :func:`check_magnitudes` from its figures: largest and smallest
+    elevation (m, ``nan`` ignored), per track the ``|dz|`` (m) of the pairs of
+    :func:`slope_pairs` and their spacings ``dxs`` (m). Raises InputFileError, warns
+    :class:`DataWarning` on a coarse spacing."""
     zmax = float(np.nanmax([abs(hi), abs(lo)])) if np.isfinite([hi, lo]).any() else 0.0
     if zmax > MAX_ABS_ELEVATION:
         raise InputFileError(
@@ -298,17 +349,12 @@ def check_magnitudes(x: np.ndarray | None, z: np.ndarray, *, path: str | Path | 
             f"(declared unit {'/'.join(sorted(set(units)))}); give the right unit, "
             "e.g. elevation_unit='mm' (CLI --elevation-unit mm)"
         )
-    n = z.shape[-1]
-    if n >= 3:
-        # median slope between neighbours on at most 200 000 evenly spread pairs
-        idx = np.arange(0, n - 1, max(1, (n - 1) // 200_000), dtype=np.intp)
-        dxs = x[idx + 1] - x[idx] if x is not None else np.full(idx.size, float(dx or 1.0))
-        for k, row in enumerate(z):
-            dz = np.abs(row[idx + 1] - row[idx])
-            ok = np.isfinite(dz)
+    if dz is not None and dxs is not None:
+        for k, d in enumerate(dz):
+            ok = np.isfinite(d)
             if ok.sum() < 2:
                 continue
-            slope = float(np.median(dz[ok] / dxs[ok]))
+            slope = float(np.median(d[ok] / dxs[ok]))
             if slope > MAX_MEDIAN_SLOPE:
                 raise InputFileError(
                     path, f"track {k + 1}: elevation changes by a median {slope:.3g} m per metre "
@@ -319,5 +365,5 @@ def check_magnitudes(x: np.ndarray | None, z: np.ndarray, *, path: str | Path | 
         if dx > MAX_PLAUSIBLE_DX:
             warnings.warn(
                 f"{path}: sample spacing {dx:g} m is coarse for a road profile; is the "
-                "distance unit right (distance_unit=)?", DataWarning, stacklevel=4,
+                "distance unit right (distance_unit=)?", DataWarning, stacklevel=5,
             )
