@@ -10,8 +10,8 @@ import numpy as np
 
 from roadvib.errors import InputFileError, ParameterError
 from roadvib.profile import Profile
-from roadvib.road.plausibility import check_magnitudes, check_roughness
 from roadvib.profile.quality import handle_gaps
+from roadvib.road.plausibility import check_magnitudes, check_roughness
 
 __all__ = ["LENGTH_FACTORS", "UNSUPPORTED_LENGTH_UNITS", "build_profile", "check_magnitudes", "length_factor"]
 

@@ -393,6 +393,102 @@ def _column_index(spec: str | int, names: list[str] | None, stems: list[str], nc
     raise ParameterError(what, f"no column {spec!r} in {path}; columns are {', '.join(names)}")
 
 
+def _layout(
+    path: Path, *, delimiter: str | None, decimal: str, comment: str, header: bool | None,
+    distance_column: str | int | None, track_columns: Sequence[str | int] | None,
+    track_names: Sequence[str] | None, distance_unit: str | None, elevation_unit: str | None,
+    dx: float | None, on_gaps: str,
+) -> dict[str, Any]:
+    """Resolve the layout of a delimited file from its first lines and the options:
+    ``info`` (:func:`sniff_delimited`), ``names``, ``n_columns``, ``dcol``, ``tcols``,
+    ``tnames``, ``d_factor``, ``z_units`` (factor, unit) and ``meta``; shared by
+    :func:`read_delimited` and the streaming reader."""
+    if decimal not in (".", ","):
+        raise ParameterError("decimal", f"must be '.' or ',', got {decimal!r}")
+    if delimiter is not None and (delimiter == decimal or len(delimiter) != 1):
+        raise ParameterError("delimiter", f"must be one character other than the decimal mark, got {delimiter!r}")
+    if on_gaps not in ("error", "keep"):
+        raise ParameterError("on_gaps", f"must be 'error' or 'keep', got {on_gaps!r}")
+    if not path.is_file():
+        raise InputFileError(path, "file not found" if not path.exists() else "not a regular file")
+    try:
+        info = sniff_delimited(path, delimiter=delimiter, decimal=decimal, comment=comment,
+                               header=header)
+    except UnicodeDecodeError:
+        raise InputFileError(path, "not a text file (undecodable bytes)") from None
+    names: list[str] | None = info["names"]
+    ncol = int(info["n_columns"])
+    _check_bytes(path, ncol, info["delimiter"])
+    parts = [_split_name_unit(n) for n in names] if names else [(f"c{i}", None, False) for i in range(ncol)]
+    stems = [p[0] for p in parts]
+
+    # ---- which columns
+    if distance_column == "auto":
+        if dx is not None:
+            dcol: int | None = None
+        elif ncol == 1:
+            raise ParameterError("dx", f"{path} has one column: give the spacing dx")
+        else:
+            hits = [i for i, s in enumerate(stems) if s.lower() in DISTANCE_NAMES] if names else []
+            dcol = hits[0] if hits else 0
+    elif distance_column is None:
+        dcol = None
+    else:
+        dcol = _column_index(distance_column, names, stems, ncol, path, "distance_column")
+    if dcol is not None and dx is not None:
+        raise ParameterError("dx", "give either a distance column or dx, not both")
+    if dcol is None and dx is None:
+        raise ParameterError("dx", f"{path} has no distance column: give the spacing dx")
+    if track_columns is None:
+        tcols = [i for i in range(ncol) if i != dcol]
+    else:
+        tcols = [_column_index(c, names, stems, ncol, path, "track_columns") for c in track_columns]
+    if not tcols:
+        raise InputFileError(path, f"no elevation column: the file has {ncol} column(s)")
+    if dcol is not None and dcol in tcols:
+        raise ParameterError("track_columns", "the distance column cannot also be a track")
+    if track_names is not None:
+        tnames = [str(t) for t in track_names]
+        if len(tnames) != len(tcols):
+            raise ParameterError("track_names", f"{len(tnames)} names for {len(tcols)} tracks")
+    elif names:
+        tnames = [stems[i] or f"track{k + 1}" for k, i in enumerate(tcols)]
+        if len(set(tnames)) != len(tnames):
+            tnames = [names[i] for i in tcols]
+    else:
+        tnames = (["left", "right"] + [f"track{k + 1}" for k in range(2, len(tcols))])[: len(tcols)]
+
+    # ---- units
+    hline = info["header_line"]
+
+    def unit_of(col: int, option: str | None, what: str) -> tuple[float, str]:
+        hdr = parts[col][1]
+        if option is not None:
+            f_opt, u_opt = length_factor(option, path=path, what=what)
+            if hdr is not None and parts[col][2]:
+                f_hdr, _ = length_factor(hdr, path=path, what=what, line=hline)
+                if f_hdr != f_opt:
+                    raise InputFileError(
+                        path, f"column {parts[col][0]!r} says {hdr} but the {what} unit option says "
+                        f"{option}", line=hline)
+            return f_opt, u_opt
+        return length_factor(hdr, path=path, what=f"{what} (column {names[col]!r})"
+                             if names else what, line=hline)
+
+    d_factor, d_unit = unit_of(dcol, distance_unit, "distance") if dcol is not None else (1.0, "m")
+    z_units = [unit_of(c, elevation_unit, "elevation") for c in tcols]
+
+    meta: dict[str, Any] = {
+        "source_file": str(path),
+        "format": "delimited",
+        "columns": list(names) if names else None,
+        "delimiter": info["delimiter"] or "whitespace",
+        "original_units": {"distance": d_unit, **{t: u for t, (_, u) in zip(tnames, z_units, strict=True)}},
+    }
+    return {"info": info, "names": names, "n_columns": ncol, "dcol": dcol, "tcols": tcols,
+            "tnames": tnames, "d_factor": d_factor, "z_units": z_units, "meta": meta}
+
+
 def read_delimited(
     path: str | Path,
     *,
@@ -470,80 +566,12 @@ def read_delimited(
         ``resample_dx``, gaps without ``fill_gaps``.
     """
     path = Path(path)
-    if decimal not in (".", ","):
-        raise ParameterError("decimal", f"must be '.' or ',', got {decimal!r}")
-    if delimiter is not None and (delimiter == decimal or len(delimiter) != 1):
-        raise ParameterError("delimiter", f"must be one character other than the decimal mark, got {delimiter!r}")
-    if on_gaps not in ("error", "keep"):
-        raise ParameterError("on_gaps", f"must be 'error' or 'keep', got {on_gaps!r}")
-    if not path.is_file():
-        raise InputFileError(path, "file not found" if not path.exists() else "not a regular file")
-    try:
-        info = sniff_delimited(path, delimiter=delimiter, decimal=decimal, comment=comment,
-                               header=header)
-    except UnicodeDecodeError:
-        raise InputFileError(path, "not a text file (undecodable bytes)") from None
-    names: list[str] | None = info["names"]
-    ncol = int(info["n_columns"])
-    _check_bytes(path, ncol, info["delimiter"])
-    parts = [_split_name_unit(n) for n in names] if names else [(f"c{i}", None, False) for i in range(ncol)]
-    stems = [p[0] for p in parts]
-
-    # ---- which columns
-    if distance_column == "auto":
-        if dx is not None:
-            dcol: int | None = None
-        elif ncol == 1:
-            raise ParameterError("dx", f"{path} has one column: give the spacing dx")
-        else:
-            hits = [i for i, s in enumerate(stems) if s.lower() in DISTANCE_NAMES] if names else []
-            dcol = hits[0] if hits else 0
-    elif distance_column is None:
-        dcol = None
-    else:
-        dcol = _column_index(distance_column, names, stems, ncol, path, "distance_column")
-    if dcol is not None and dx is not None:
-        raise ParameterError("dx", "give either a distance column or dx, not both")
-    if dcol is None and dx is None:
-        raise ParameterError("dx", f"{path} has no distance column: give the spacing dx")
-    if track_columns is None:
-        tcols = [i for i in range(ncol) if i != dcol]
-    else:
-        tcols = [_column_index(c, names, stems, ncol, path, "track_columns") for c in track_columns]
-    if not tcols:
-        raise InputFileError(path, f"no elevation column: the file has {ncol} column(s)")
-    if dcol is not None and dcol in tcols:
-        raise ParameterError("track_columns", "the distance column cannot also be a track")
-    if track_names is not None:
-        tnames = [str(t) for t in track_names]
-        if len(tnames) != len(tcols):
-            raise ParameterError("track_names", f"{len(tnames)} names for {len(tcols)} tracks")
-    elif names:
-        tnames = [stems[i] or f"track{k + 1}" for k, i in enumerate(tcols)]
-        if len(set(tnames)) != len(tnames):
-            tnames = [names[i] for i in tcols]
-    else:
-        tnames = (["left", "right"] + [f"track{k + 1}" for k in range(2, len(tcols))])[: len(tcols)]
-
-    # ---- units
-    hline = info["header_line"]
-
-    def unit_of(col: int, option: str | None, what: str) -> tuple[float, str]:
-        hdr = parts[col][1]
-        if option is not None:
-            f_opt, u_opt = length_factor(option, path=path, what=what)
-            if hdr is not None and parts[col][2]:
-                f_hdr, _ = length_factor(hdr, path=path, what=what, line=hline)
-                if f_hdr != f_opt:
-                    raise InputFileError(
-                        path, f"column {parts[col][0]!r} says {hdr} but the {what} unit option says "
-                        f"{option}", line=hline)
-            return f_opt, u_opt
-        return length_factor(hdr, path=path, what=f"{what} (column {names[col]!r})"
-                             if names else what, line=hline)
-
-    d_factor, d_unit = unit_of(dcol, distance_unit, "distance") if dcol is not None else (1.0, "m")
-    z_units = [unit_of(c, elevation_unit, "elevation") for c in tcols]
+    lay = _layout(path, delimiter=delimiter, decimal=decimal, comment=comment, header=header,
+                  distance_column=distance_column, track_columns=track_columns,
+                  track_names=track_names, distance_unit=distance_unit,
+                  elevation_unit=elevation_unit, dx=dx, on_gaps=on_gaps)
+    info, ncol, dcol, tcols = lay["info"], lay["n_columns"], lay["dcol"], lay["tcols"]
+    tnames, d_factor, z_units, meta = lay["tnames"], lay["d_factor"], lay["z_units"], lay["meta"]
 
     # ---- values
     cols: list[np.ndarray] | None = None
@@ -593,13 +621,6 @@ def read_delimited(
     for k, (f, _) in enumerate(z_units):
         if f != 1.0:
             z[k] *= f
-    meta: dict[str, Any] = {
-        "source_file": str(path),
-        "format": "delimited",
-        "columns": list(names) if names else None,
-        "delimiter": info["delimiter"] or "whitespace",
-        "original_units": {"distance": d_unit, **{t: u for t, (_, u) in zip(tnames, z_units, strict=True)}},
-    }
     n_missing = int(np.count_nonzero(~np.isfinite(z)))
     if n_missing:
         meta["missing_samples"] = n_missing

@@ -226,6 +226,94 @@ def _isfloat(tok: str) -> bool:
     return True
 
 
+def _erd_layout(path: Path, *, elevation_unit: str | None, distance_unit: str | None,
+                track_names: list[str] | None, start: float | None) -> dict[str, Any]:
+    """Header, units, grid and metadata of an ERD file (no data read): ``head``,
+    ``n_header_lines``, ``offset`` (bytes to the data), ``z_units``, ``start``, ``dx``,
+    ``names``, ``meta``; shared by :func:`read_erd` and the streaming reader."""
+    head, nlines, offset = _read_header(path)
+    nchan, fmt = head["nchan"], head["format"]
+    kw, pc = head["keywords"], head["per_channel"]
+
+    # units
+    units = pc.get("UNITSNAM")
+    if units is None and elevation_unit is None:
+        raise InputFileError(path, "no UNITSNAM line: give the elevation unit (elevation_unit=, "
+                             "CLI --elevation-unit)")
+    z_units: list[tuple[float, str]] = []
+    for k in range(nchan):
+        declared = units[k] if units else None
+        if declared is not None and elevation_unit is not None:
+            f_d, _ = length_factor(declared, path=path, what=f"UNITSNAM channel {k + 1}")
+            f_o, _ = length_factor(elevation_unit, path=path, what="elevation")
+            if f_d != f_o:
+                raise InputFileError(path, f"UNITSNAM says {declared} but elevation_unit is "
+                                     f"{elevation_unit}")
+        z_units.append(length_factor(declared or elevation_unit, path=path,
+                                     what=f"UNITSNAM channel {k + 1}"))
+    xu = kw.get("XUNITS") or None
+    if xu is None and distance_unit is None:
+        raise InputFileError(path, "no XUNITS line: give the distance unit (distance_unit=)")
+    if xu is not None and distance_unit is not None and (
+        length_factor(xu, path=path, what="XUNITS")[0]
+        != length_factor(distance_unit, path=path, what="distance")[0]
+    ):
+        raise InputFileError(path, f"XUNITS says {xu} but distance_unit is {distance_unit}")
+    x_factor, x_unit = length_factor(xu or distance_unit, path=path, what="XUNITS")
+    scal = pc.get("SCALFACT")
+    if scal is not None:
+        try:
+            ok = all(float(s) == 1.0 for s in scal)
+        except ValueError:
+            ok = False
+        if not ok:
+            raise InputFileError(path, f"SCALFACT {' '.join(scal)} not supported (only 1)")
+
+    if start is None:
+        try:
+            start = float(kw.get("XSTART", "0") or 0.0) * x_factor
+        except ValueError:
+            raise InputFileError(path, f"XSTART {kw['XSTART']!r} is not a number") from None
+    dx = head["delta"] * x_factor
+    names = track_names or pc.get("SHORTNAM") or (
+        ["left", "right"] + [f"track{k + 1}" for k in range(2, nchan)])[:nchan]
+    if len(names) != nchan:
+        raise ParameterError("track_names", f"{len(names)} names for {nchan} channels")
+    meta: dict[str, Any] = {
+        "source_file": str(path),
+        "format": "erd-binary" if fmt != -1 else "erd-text",
+        "erd_line2": head["line2"],
+        "original_units": {"distance": x_unit, **{n: u for n, (_, u) in zip(names, z_units, strict=True)}},
+    }
+    if "TITLE" in kw:
+        meta["title"] = kw["TITLE"]
+    if "DATE" in kw:
+        meta["date"] = kw["DATE"]
+    if "TIME" in kw:
+        meta["time"] = kw["TIME"]
+    extra = {k: v for k, v in kw.items() if k not in _USED}
+    extra.update({k: " ".join(v) for k, v in pc.items() if k not in _USED})
+    if extra:
+        meta["erd_keywords"] = extra
+    return {"head": head, "n_header_lines": nlines, "offset": offset, "z_units": z_units,
+            "start": start, "dx": dx, "names": names, "meta": meta}
+
+
+def _read_binary_data(path: Path, nchan: int, npts: int, fmt: int, byteorder: str
+                      ) -> np.ndarray:
+    bpath = _bin_path(path)
+    size = bpath.stat().st_size
+    need = nchan * npts * fmt
+    if size != need:
+        raise InputFileError(bpath, f"{size} bytes where the header of {path.name} needs "
+                             f"{nchan} x {npts} x {fmt} = {need} (truncated?)")
+    raw = np.fromfile(bpath, dtype=byteorder + _BIN_DTYPES[fmt])
+    z = np.empty((nchan, npts))
+    for k in range(nchan):
+        z[k] = raw[k::nchan]
+    return z
+
+
 def read_erd(
     path: str | Path,
     *,
@@ -269,88 +357,19 @@ def read_erd(
         raise ParameterError("byteorder", f"must be '<' or '>', got {byteorder!r}")
     if not path.is_file():
         raise InputFileError(path, "file not found" if not path.exists() else "not a regular file")
-    head, nlines, offset = _read_header(path)
+    lay = _erd_layout(path, elevation_unit=elevation_unit, distance_unit=distance_unit,
+                      track_names=track_names, start=start)
+    head, nlines, offset = lay["head"], lay["n_header_lines"], lay["offset"]
     nchan, npts, fmt = head["nchan"], head["npts"], head["format"]
-    kw, pc = head["keywords"], head["per_channel"]
-
-    # units
-    units = pc.get("UNITSNAM")
-    if units is None and elevation_unit is None:
-        raise InputFileError(path, "no UNITSNAM line: give the elevation unit (elevation_unit=, "
-                             "CLI --elevation-unit)")
-    z_units: list[tuple[float, str]] = []
-    for k in range(nchan):
-        declared = units[k] if units else None
-        if declared is not None and elevation_unit is not None:
-            f_d, _ = length_factor(declared, path=path, what=f"UNITSNAM channel {k + 1}")
-            f_o, _ = length_factor(elevation_unit, path=path, what="elevation")
-            if f_d != f_o:
-                raise InputFileError(path, f"UNITSNAM says {declared} but elevation_unit is "
-                                     f"{elevation_unit}")
-        z_units.append(length_factor(declared or elevation_unit, path=path,
-                                     what=f"UNITSNAM channel {k + 1}"))
-    xu = kw.get("XUNITS") or None
-    if xu is None and distance_unit is None:
-        raise InputFileError(path, "no XUNITS line: give the distance unit (distance_unit=)")
-    if xu is not None and distance_unit is not None and (
-        length_factor(xu, path=path, what="XUNITS")[0]
-        != length_factor(distance_unit, path=path, what="distance")[0]
-    ):
-        raise InputFileError(path, f"XUNITS says {xu} but distance_unit is {distance_unit}")
-    x_factor, x_unit = length_factor(xu or distance_unit, path=path, what="XUNITS")
-    scal = pc.get("SCALFACT")
-    if scal is not None:
-        try:
-            ok = all(float(s) == 1.0 for s in scal)
-        except ValueError:
-            ok = False
-        if not ok:
-            raise InputFileError(path, f"SCALFACT {' '.join(scal)} not supported (only 1)")
-
-    # data
+    z_units, start, dx, names, meta = (lay["z_units"], lay["start"], lay["dx"], lay["names"],
+                                       lay["meta"])
     if fmt == -1:
         z = _read_text_data(path, offset, nlines, nchan, npts)
     else:
-        bpath = _bin_path(path)
-        size = bpath.stat().st_size
-        need = nchan * npts * fmt
-        if size != need:
-            raise InputFileError(bpath, f"{size} bytes where the header of {path.name} needs "
-                                 f"{nchan} x {npts} x {fmt} = {need} (truncated?)")
-        raw = np.fromfile(bpath, dtype=byteorder + _BIN_DTYPES[fmt])
-        z = np.empty((nchan, npts))
-        for k in range(nchan):
-            z[k] = raw[k::nchan]
-        del raw
+        z = _read_binary_data(path, nchan, npts, fmt, byteorder)
     for k, (f, _) in enumerate(z_units):
         if f != 1.0:
             z[k] *= f
-    if start is None:
-        try:
-            start = float(kw.get("XSTART", "0") or 0.0) * x_factor
-        except ValueError:
-            raise InputFileError(path, f"XSTART {kw['XSTART']!r} is not a number") from None
-    dx = head["delta"] * x_factor
-    names = track_names or pc.get("SHORTNAM") or (
-        ["left", "right"] + [f"track{k + 1}" for k in range(2, nchan)])[:nchan]
-    if len(names) != nchan:
-        raise ParameterError("track_names", f"{len(names)} names for {nchan} channels")
-    meta: dict[str, Any] = {
-        "source_file": str(path),
-        "format": "erd-binary" if fmt != -1 else "erd-text",
-        "erd_line2": head["line2"],
-        "original_units": {"distance": x_unit, **{n: u for n, (_, u) in zip(names, z_units, strict=True)}},
-    }
-    if "TITLE" in kw:
-        meta["title"] = kw["TITLE"]
-    if "DATE" in kw:
-        meta["date"] = kw["DATE"]
-    if "TIME" in kw:
-        meta["time"] = kw["TIME"]
-    extra = {k: v for k, v in kw.items() if k not in _USED}
-    extra.update({k: " ".join(v) for k, v in pc.items() if k not in _USED})
-    if extra:
-        meta["erd_keywords"] = extra
     return build_profile(
         None, z, grid=(start, dx), path=path, track_names=list(names), name=name if name is not None else path.stem,
         metadata=meta, resample_dx=resample_dx, fill_gaps=fill_gaps, on_gaps=on_gaps,
