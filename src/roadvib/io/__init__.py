@@ -11,6 +11,10 @@ delimited text            ``.csv .tsv .txt .dat .asc .prn``      :mod:`roadvib.i
 UMTRI / ProVAL ERD        ``.erd`` (binary data in ``.erd.bin``) :mod:`roadvib.io.erd`
 OpenCRG                   ``.crg``                               :mod:`roadvib.io.crg`
 ========================  =====================================  ==========================
+
+:class:`ProfileReader` and :func:`iter_profile_chunks` (:mod:`roadvib.io.stream`) read
+delimited and ERD files in pieces, with memory flat in the file's size and the values of
+:func:`read_profile`.
 """
 
 from __future__ import annotations
@@ -22,7 +26,16 @@ from roadvib.errors import InputFileError, ParameterError
 from roadvib.profile import Profile
 from roadvib.profile.quality import DataWarning
 
-__all__ = ["FORMATS", "DataWarning", "detect_format", "read_profile", "write_profile"]
+def __getattr__(name: str) -> Any:
+    if name in ("ProfileChunk", "ProfileReader", "iter_profile_chunks"):
+        from roadvib.io import stream
+
+        return getattr(stream, name)
+    raise AttributeError(f"module 'roadvib.io' has no attribute {name!r}")
+
+
+__all__ = ["FORMATS", "DataWarning", "ProfileChunk", "ProfileReader", "detect_format",
+           "iter_profile_chunks", "read_profile", "write_profile"]
 
 FORMATS = ("delimited", "erd", "crg")
 

@@ -195,8 +195,19 @@ def _read_text_data(path: Path, offset: int, header_lines: int, nchan: int, npts
     except UnicodeDecodeError as exc:
         bad_line = header_lines + blob[: exc.start].count(b"\n") + 1
         raise InputFileError(path, "data section is not plain text", line=bad_line) from None
+    rows = parse_text_rows(text.splitlines(), header_lines + 1, nchan, path)
+    if len(rows) != npts:
+        more = "truncated file?" if len(rows) < npts else "extra data after the samples"
+        raise InputFileError(path, f"{len(rows)} samples where the header says {npts} ({more})")
+    return np.asarray(rows, dtype=float).reshape(npts, nchan).T.copy()
+
+
+def parse_text_rows(lines: list[str], first_line: int, nchan: int, path: Path
+                    ) -> list[list[float]]:
+    """Rows of ``nchan`` numbers from ERD data lines (the first is line ``first_line`` of
+    the file), blank lines skipped; InputFileError naming the line otherwise."""
     rows = []
-    for k, line in enumerate(text.splitlines(), start=header_lines + 1):
+    for k, line in enumerate(lines, start=first_line):
         s = line.strip()
         if not s:
             continue
@@ -212,10 +223,7 @@ def _read_text_data(path: Path, offset: int, header_lines: int, nchan: int, npts
         if any(math.isinf(v) for v in vals):
             raise InputFileError(path, "infinite value", line=k)
         rows.append(vals)
-    if len(rows) != npts:
-        more = "truncated file?" if len(rows) < npts else "extra data after the samples"
-        raise InputFileError(path, f"{len(rows)} samples where the header says {npts} ({more})")
-    return np.asarray(rows, dtype=float).reshape(npts, nchan).T.copy()
+    return rows
 
 
 def _isfloat(tok: str) -> bool:
