@@ -371,6 +371,11 @@ class ProfileReader:
         self._missing = tuple(float(v) for v in missing_values)
         self._small = path.stat().st_size < dl._FAST_MIN_BYTES
         first_line = int(info["first_data_line"])
+        with open(path, "rb") as fh:
+            head = fh.read(1 << 16).removesuffix(b"\r")  # a \r\n cut by the read
+        if head.count(b"\r") != head.count(b"\r\n"):
+            raise InputFileError(path, "line breaks are lone carriage returns (\\r): the "
+                                 "streaming reader needs \\n or \\r\\n; read it whole")
         # byte offset of the first data line
         with open(path, "rb") as fh:
             for _ in range(first_line - 1):
@@ -748,8 +753,8 @@ class ProfileReader:
             raise ParameterError("overlap_samples", f"must be an integer >= 0, got {overlap_samples!r}")
         n, c, ov = self.n_samples, int(chunk_samples), int(overlap_samples)
         cores = [(a, min(n, a + c)) for a in range(0, n, c)]
-        if len(cores) > 1 and cores[-1][1] - cores[-1][0] < 2 and ov == 0:
-            # a piece of one sample is no profile: the last core joins the one before
+        if len(cores) > 1 and cores[-1][1] - cores[-1][0] < 2:
+            # a core of one sample: it joins the one before
             cores[-2:] = [(cores[-2][0], n)]
         spans = [(max(0, a - ov), min(n, b + ov)) for a, b in cores]
         for (a, b), (w0, z) in zip(cores, self._index_windows(spans), strict=True):
