@@ -1,11 +1,18 @@
-"""I/O and generator benchmark: 10 M samples, 2 tracks, CSV and ERD; ISO 8608 generation.
+"""I/O and generator benchmark: 10 M samples, 2 tracks, CSV and ERD; ISO 8608 generation;
+streaming reads with memory flat in file size.
 
 Targets (issue 3): CSV reading within 2x of ``pyarrow.csv.read_csv`` on the same file in
 the same run; peak memory of reading <= 3x the final arrays; generation >= 5 M samples/s.
+Issue 17 item 5: the peak resident memory of a streaming read
+(:func:`roadvib.io.iter_profile_chunks`, 1 km pieces with 300 m overlap) of a 100 km
+two-track file at 25 mm (4,000,001 samples per track) within 1.3x of the same read of a
+10 km file, for CSV, ERD text and ERD binary; the pieces hash the same as the whole read.
 
-Run: ``python benchmarks/io.py [--samples 10000000] [--dir /tmp]``. Each read runs in a
-fresh subprocess so that its peak resident memory (VmHWM) can be measured against the
-memory the process had before the read; tracemalloc's peak (numpy allocations) is
+Run: ``python benchmarks/io.py [--samples 10000000] [--stream-km 10,100] [--dir /tmp]``
+(``--part read`` or ``--part stream`` for one half; ``--quick`` a tiny run for CI). Each
+read runs in a fresh subprocess so that its peak resident memory (VmHWM, from
+``/proc/self/status``) can be measured; for the whole reads it is measured against the
+memory the process had before the read and tracemalloc's peak (numpy allocations) is
 printed too. Big files are written to ``--dir`` and deleted at the end.
 """
 
@@ -19,6 +26,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 CHILD = r"""
 import json, sys, time, tracemalloc
@@ -46,6 +54,98 @@ print(json.dumps({"seconds": dt, "final_bytes": nbytes, "peak_rss_delta": rss("V
 """
 
 
+STREAM_CHILD = r"""
+import hashlib, json, sys, time
+def rss(key):
+    for line in open("/proc/self/status"):
+        if line.startswith(key):
+            return int(line.split()[1]) * 1024
+    return 0
+import numpy
+from roadvib.io import iter_profile_chunks, read_profile
+path, mode = sys.argv[1], sys.argv[2]
+base = rss("VmRSS:")
+t = time.perf_counter()
+hashes = None
+n = 0
+if mode == "stream":
+    for c in iter_profile_chunks(path, chunk_length_m=1000.0, overlap_m=300.0):
+        core = c.core_elevation
+        if hashes is None:
+            hashes = [hashlib.blake2b(digest_size=16) for _ in range(core.shape[0])]
+        for h, row in zip(hashes, core):
+            h.update(numpy.ascontiguousarray(row).tobytes())
+        n += core.shape[1]
+else:
+    p = read_profile(path)
+    hashes = [hashlib.blake2b(row.tobytes(), digest_size=16) for row in p.elevation]
+    n = p.n_samples
+dt = time.perf_counter() - t
+print(json.dumps({"seconds": dt, "n": n, "hash": [h.hexdigest() for h in hashes],
+                  "peak_rss": rss("VmHWM:"), "base_rss": base}))
+"""
+
+
+def _stream_child(path: Path, mode: str) -> dict[str, Any]:
+    out = subprocess.run([sys.executable, "-c", STREAM_CHILD, str(path), mode], check=True,
+                         capture_output=True, text=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def stream_memory(work: Path, kms: list[float], dx: float) -> bool:
+    """Peak RSS of streaming reads against file length; returns whether every streamed
+    read hashed as the whole read."""
+    import numpy as np
+
+    from roadvib.io import write_profile
+    from roadvib.profile import Profile
+    from roadvib.profile.generate import iso8608_profile
+
+    print(f"streaming : {' and '.join(f'{k:g} km' for k in kms)}, 2 tracks at {dx * 1e3:g} mm; "
+          "1 km pieces with 300 m overlap; each read in a fresh process; peak RSS = VmHWM")
+    all_same = True
+    rows: dict[str, list[dict[str, Any]]] = {}
+    for km in kms:
+        n = round(km * 1000 / dx) + 1
+        tracks = [iso8608_profile((n - 1) * dx, dx, iso_class="C", seed=s).elevation[0]
+                  for s in (1, 2)]
+        prof = Profile.from_arrays(np.vstack(tracks), dx, track_names=["left", "right"],
+                                   name="stream")
+        del tracks
+        for label, fname, opts in [("CSV", "s.csv", {}), ("ERD text", "s.erd", {}),
+                                   ("ERD binary", "sb.erd", {"binary": True})]:
+            f = work / f"{km:g}km-{fname}"
+            write_profile(prof, f, **opts)
+            size = f.stat().st_size + (f.with_name(f.name + ".bin").stat().st_size
+                                       if opts else 0)
+            st = _stream_child(f, "stream")
+            wh = _stream_child(f, "whole")
+            same = st["hash"] == wh["hash"] and st["n"] == wh["n"] == n
+            all_same &= same
+            rows.setdefault(label, []).append({"km": km, "n": n, "stream": st, "whole": wh})
+            print(f"  {label:10s} {km:6g} km ({n:,} samples/track, {size / 1e6:6.0f} MB): "
+                  f"stream {st['seconds']:6.2f} s, peak {st['peak_rss'] / 1e6:6.0f} MB "
+                  f"(+{(st['peak_rss'] - st['base_rss']) / 1e6:.0f} MB over imports); "
+                  f"whole read {wh['seconds']:6.2f} s, peak {wh['peak_rss'] / 1e6:6.0f} MB; "
+                  f"streamed == whole: {same}")
+            for extra in (f, f.with_name(f.name + ".bin")):
+                extra.unlink(missing_ok=True)
+        del prof
+    lo_km, hi_km = min(kms), max(kms)
+    for label, rs in rows.items():
+        lo = next(r for r in rs if r["km"] == lo_km)
+        hi = next(r for r in rs if r["km"] == hi_km)
+        ratio = hi["stream"]["peak_rss"] / lo["stream"]["peak_rss"]
+        d_lo = lo["stream"]["peak_rss"] - lo["stream"]["base_rss"]
+        d_hi = hi["stream"]["peak_rss"] - hi["stream"]["base_rss"]
+        whole = hi["whole"]["peak_rss"] / lo["whole"]["peak_rss"]
+        print(f"  {label:10s} peak RSS {hi_km:g} km / {lo_km:g} km: streaming {ratio:.2f}x "
+              f"(target <= 1.3: {'ok' if ratio <= 1.3 else 'MISSED'}; above the imports "
+              f"{d_hi / max(d_lo, 1):.2f}x), whole read {whole:.2f}x")
+    print(f"streaming : every streamed read hashes as the whole read: {all_same}")
+    return all_same
+
+
 def _child(path: Path, mode: str) -> dict[str, float]:
     out = subprocess.run([sys.executable, "-c", CHILD, str(path), mode], check=True,
                          capture_output=True, text=True)
@@ -56,8 +156,25 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--samples", type=int, default=10_000_000)
     ap.add_argument("--dir", default=tempfile.gettempdir())
+    ap.add_argument("--stream-km", default="10,100",
+                    help="file lengths (km) of the streaming memory comparison")
+    ap.add_argument("--stream-dx", type=float, default=0.025, help="spacing (m) of those files")
+    ap.add_argument("--part", choices=["all", "read", "stream"], default="all")
+    ap.add_argument("--quick", action="store_true",
+                    help="tiny run for CI: 200,000 samples, streaming 1 and 5 km")
     args = ap.parse_args()
     n = args.samples
+    kms = [float(k) for k in args.stream_km.split(",")]
+    if args.quick:
+        n, kms = 200_000, [1.0, 5.0]
+    if args.part == "stream":
+        work = Path(tempfile.mkdtemp(prefix="roadvib-bench-", dir=args.dir))
+        try:
+            if not stream_memory(work, kms, args.stream_dx):
+                sys.exit(1)
+        finally:
+            shutil.rmtree(work, ignore_errors=True)
+        return
 
     import numpy as np
 
@@ -125,6 +242,9 @@ def main() -> None:
         print(f"targets   : generation {'ok' if n / t_gen >= 5e6 else 'MISSED'}, CSV speed "
               f"{'ok' if ratio <= 2 else 'MISSED'}, CSV memory "
               f"{'ok' if results['CSV']['peak_rss_delta'] <= 3 * results['CSV']['final_bytes'] else 'MISSED'}")
+        del prof
+        if args.part == "all" and not stream_memory(work, kms, args.stream_dx):
+            sys.exit(1)
     finally:
         shutil.rmtree(work, ignore_errors=True)
 

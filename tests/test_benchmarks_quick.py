@@ -20,9 +20,9 @@ ROOT = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.slow
 
 
-def _run(name: str, flag: str) -> str:
+def _run(name: str, flag: str, *more: str) -> str:
     env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
-    proc = subprocess.run([sys.executable, str(ROOT / "benchmarks" / name), flag], cwd=ROOT,
+    proc = subprocess.run([sys.executable, str(ROOT / "benchmarks" / name), flag, *more], cwd=ROOT,
                           capture_output=True, text=True, timeout=300, env=env)
     assert proc.returncode == 0, f"{name} {flag} exited {proc.returncode}:\n{proc.stderr[-2000:]}"
     return proc.stdout
@@ -39,3 +39,10 @@ def test_timesim_benchmark_agrees_with_lsim() -> None:
     m = re.search(r"max relative difference ([0-9.eE+-]+)", out)
     assert m, out
     assert float(m.group(1)) < 1e-9, out
+
+
+def test_io_streaming_benchmark_reads_as_whole() -> None:
+    out = _run("io.py", "--quick", "--part", "stream")
+    assert "every streamed read hashes as the whole read: True" in out, out
+    ratios = re.findall(r"streaming ([0-9.]+)x \(target", out)
+    assert len(ratios) == 3, out  # CSV, ERD text, ERD binary

@@ -26,6 +26,7 @@ from roadvib.errors import InputFileError, ParameterError
 from roadvib.profile import Profile
 from roadvib.profile.quality import DataWarning
 
+
 def __getattr__(name: str) -> Any:
     if name in ("ProfileChunk", "ProfileReader", "iter_profile_chunks"):
         from roadvib.io import stream

@@ -201,11 +201,12 @@ class _FileChecks:
             self.n_bad += nb
             for k in range(z.shape[0]):
                 runs = _runs(bad[k])
-                if self.open_gap[k] is not None:
+                og = self.open_gap[k]
+                if og is not None:
                     if runs and runs[0][0] == 0:
-                        runs[0] = (int(self.open_gap[k]) - b0, runs[0][1])  # type: ignore[operator]
+                        runs[0] = (og - b0, runs[0][1])
                     else:
-                        runs.insert(0, (int(self.open_gap[k]) - b0, 0))  # type: ignore[operator]
+                        runs.insert(0, (og - b0, 0))
                     self.open_gap[k] = None
                 if runs and runs[-1][1] == z.shape[1] and b1 < self.n:
                     self.open_gap[k] = b0 + runs[-1][0]
@@ -639,7 +640,7 @@ class ProfileReader:
                 with warnings.catch_warnings():
                     warnings.simplefilter("error")
                     try:
-                        flat = np.fromstring(block, dtype=float, sep=" ")  # type: ignore[call-overload]
+                        flat = np.fromstring(block, dtype=float, sep=" ")
                     except Exception:
                         flat = None
                 if flat is None or np.isinf(flat).any():
