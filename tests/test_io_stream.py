@@ -8,6 +8,7 @@ the generated files, the numbers the test wrote (an independent numpy parse of t
 from __future__ import annotations
 
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -257,3 +258,56 @@ def test_chunk_length_in_metres_and_overlap(tmp_path: Path, iso_road) -> None:
     assert [c.core.stop - c.core.start for c in pieces] == [1000, 1000, 1000, 1001]
     assert [c.offset for c in pieces] == [0, 960, 1960, 2960]
     assert pieces[1].profile.start == pytest.approx(24.0)
+
+
+def test_random_files_read_as_whole_or_fail_alike(tmp_path: Path) -> None:
+    """Random small and medium files with bad cells, missing values, comments, blank
+    lines, CRLF, decimal commas, cut rows: the streamed read gives the whole read's values
+    or its very error message (the first problem the whole read names)."""
+    import random
+    import warnings
+
+    from roadvib.errors import RoadvibError
+
+    rng = random.Random(1)
+    for t in range(120):
+        n = rng.choice([3, 10, 50, 400, 5000])
+        delim = rng.choice([",", ";", "\t", " "])
+        dec = "," if (delim in ";\t " and rng.random() < 0.3) else "."
+        eol = rng.choice(["\n", "\r\n"])
+        unit = rng.choice(["m", "mm"])
+        z = np.cumsum(np.random.default_rng(t).normal(0, 1e-3, (2, n)), axis=1)
+        z *= 1e3 if unit == "mm" else 1.0
+        lines = [delim.join(["distance_m", f"left_{unit}", f"right_{unit}"])] if t % 3 else []
+        for i in range(n):
+            cells = [f"{0.25 * i:.2f}", repr(float(z[0, i])), f"{z[1, i]:.7f}"]
+            r = rng.random()
+            if r < 0.01:
+                cells[1] = rng.choice(["", "nan", "NA", "-9999", "null", "x", "inf", "1,5"])
+            elif r < 0.012:
+                cells[0] = rng.choice(["0", "1e9", "nan", "-9999"])
+            elif r < 0.015:
+                cells = cells[:2]
+            s = delim.join(cells)
+            lines.append(s.replace(".", ",") if dec == "," else s)
+            r = rng.random()
+            if r < 0.01:
+                lines.append("# note")
+            elif r < 0.02:
+                lines.append(rng.choice(["", "   "]))
+        f = tmp_path / f"f{t}.csv"
+        f.write_bytes((eol.join(lines) + (eol if rng.random() < 0.9 else "")).encode())
+        opts = {"decimal": dec, "on_gaps": rng.choice(["keep", "error"]),
+                "check_plausibility": rng.random() < 0.5}
+        results = []
+        bb = rng.choice([1024, 4096])
+        for read in (partial(read_profile, f, **opts),
+                     lambda f=f, opts=opts, bb=bb: ProfileReader(f, block_bytes=bb, **opts).read()):
+            try:
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore")
+                    p = read()
+                results.append((p.elevation.tobytes(), p.dx, p.start))
+            except RoadvibError as exc:
+                results.append(str(exc))
+        assert results[0] == results[1], (f, opts)

@@ -255,6 +255,15 @@ class _FileChecks:
                 "interpolate short gaps with fill_gaps=MAX_LENGTH (CLI --fill-gaps 0.5m)")
 
 
+class _DistanceError(Exception):
+    """A distance problem found in a block, raised once the rest of the file is known not
+    to hold a problem the whole read names first."""
+
+    def __init__(self, rank: int, problem: str, line: int) -> None:
+        super().__init__(problem)
+        self.rank, self.problem, self.line = rank, problem, line
+
+
 # --------------------------------------------------------------------------- reader
 class ProfileReader:
     """A profile file read piece by piece (delimited text or ERD), memory flat in its size.
@@ -423,8 +432,12 @@ class ProfileReader:
             self.start, self.dx = float(start), float(dx)
             self._x0 = self._x_last = None
         else:
-            x0 = self._row_distance(*first_row)
-            x1 = self._row_distance(*last_row)
+            try:
+                x0 = self._row_distance(*first_row)
+                x1 = self._row_distance(*last_row)
+            except InputFileError:
+                self._parse_all()  # an earlier line's problem comes first, as whole
+                raise
             self._x0, self._x_last = x0, x1
             self.start, self.dx = float(x0), float(x1 - x0) / (n - 1)
             self._mean = (x1 - x0) / (n - 1)
@@ -442,12 +455,20 @@ class ProfileReader:
         rows, _ = dl.parse_rows([text], line, path=self.path,
                                 delimiter=lay["info"]["delimiter"], n_columns=lay["n_columns"],
                                 decimal=self._decimal, comment=self._comment,
-                                last_line=None)
+                                last_line=self._last_line_no)
         x = float(rows[0][lay["dcol"]])
         if not math.isfinite(x) or x in self._missing:
             raise InputFileError(self.path, "distance is missing", line=line)
         f = lay["d_factor"]
         return x * f if f != 1.0 else x
+
+    def _parse_all(self) -> None:
+        """Parse every block (values dropped): raises the first problem of a cell, else
+        the first missing distance, as the whole read."""
+        with open(self.path, "rb") as fh:
+            fh.seek(self._offset)
+            self._pos = self._offset
+            self._outrank(_whole_line_blocks(fh, self._block_bytes), self._first_line, 1, None)
 
     def _parse_block(self, block: bytes, line: int) -> list[np.ndarray]:
         """Columns (one array per file column) of the data rows of a block of whole lines."""
@@ -492,7 +513,10 @@ class ProfileReader:
                         null_values=["", "NaN", "nan", "NA", "null"], strings_can_be_null=False,
                     ),
                 )
-                return [dl._arrow_to_numpy(table.column(k)) for k in range(ncol)]
+                cols = [dl._arrow_to_numpy(table.column(k)) for k in range(ncol)]
+                if any(np.isinf(c).any() for c in cols):
+                    return None  # the line parser refuses it, naming the line
+                return cols
             if self._decimal != ".":
                 return None
             with warnings.catch_warnings():
@@ -500,7 +524,7 @@ class ProfileReader:
                 arr = np.loadtxt(io.StringIO(block.decode("utf-8")), ndmin=2, dtype=float)
             if arr.size == 0:
                 return [np.empty(0) for _ in range(ncol)]
-            if arr.shape[1] != ncol:
+            if arr.shape[1] != ncol or np.isinf(arr).any():
                 return None
             return [np.ascontiguousarray(arr[:, k]) for k in range(ncol)]
         except Exception:
@@ -516,7 +540,8 @@ class ProfileReader:
         with open(self.path, "rb") as fh:
             fh.seek(self._offset)
             self._pos = self._offset
-            for block in _whole_line_blocks(fh, self._block_bytes):
+            blocks = _whole_line_blocks(fh, self._block_bytes)
+            for block in blocks:
                 cols = self._parse_block(block, line)
                 k = cols[0].size if cols else 0
 
@@ -528,15 +553,20 @@ class ProfileReader:
                         raise InputFileError(self.path, "the file changed while it was read")
                     if dcol is not None:
                         x = cols[dcol]
-                        x_bad = ~np.isfinite(x)
-                        for mv in self._missing:
-                            x_bad |= x == mv
-                        if x_bad.any():
+                        bad = self._missing_distance(x)
+                        if bad >= 0:
+                            self._outrank(blocks, line + block.count(b"\n"), 0, None)
                             raise InputFileError(self.path, "distance is missing",
-                                                 line=line_of(int(np.flatnonzero(x_bad)[0])))
+                                                 line=line_of(bad))
                         if lay["d_factor"] != 1.0:
                             x = x * lay["d_factor"]
-                        self._check_distances(x, prev_x, line_of)
+                        try:
+                            self._check_distances(x, prev_x, line_of)
+                        except _DistanceError as exc:
+                            # the whole read names a problem of a line elsewhere first
+                            self._outrank(blocks, line + block.count(b"\n"), exc.rank,
+                                          float(x[-1]))
+                            raise InputFileError(self.path, exc.problem, line=exc.line) from None
                         if prev_x is None and x[0] != self._x0:
                             raise InputFileError(self.path, "the file changed while it was read")
                         prev_x = float(x[-1])
@@ -558,7 +588,47 @@ class ProfileReader:
         if n_missing:
             self.metadata["missing_samples"] = n_missing
 
-    def _check_distances(self, x: np.ndarray, prev: float | None, line_of: Any) -> None:
+    def _missing_distance(self, x: np.ndarray) -> int:
+        """Row of the first missing distance (not finite or a sentinel), else -1."""
+        x_bad = ~np.isfinite(x)
+        for mv in self._missing:
+            x_bad |= x == mv
+        return int(np.flatnonzero(x_bad)[0]) if x_bad.any() else -1
+
+    def _outrank(self, blocks: Iterator[bytes], line: int, rank: int, prev: float | None
+                 ) -> None:
+        """Before a distance problem of ``rank`` (0 missing, 1 not increasing, 2
+        irregular) is raised: parse the rest of the file and raise what the whole read
+        names first (a cell or column count, then a missing, then a non-increasing
+        distance)."""
+        cb = self._comment.encode() if self._comment else b""
+        dcol = self._lay["dcol"]
+        f = self._lay["d_factor"]
+        later: InputFileError | None = None
+        for block in blocks:
+            cols = self._parse_block(block, line)  # raises a problem of a cell
+            if later is None and cols and cols[0].size:
+                rows = _data_lines(block, cb)[0]
+                x = cols[dcol]
+                bad = self._missing_distance(x) if rank >= 1 else -1
+                if bad >= 0:
+                    later = InputFileError(self.path, "distance is missing",
+                                           line=line + int(rows[bad]))
+                elif rank >= 2:
+                    x = x * f if f != 1.0 else x
+                    try:
+                        self._check_distances(x, prev, lambda r, ln=line, rs=rows: ln + int(rs[r]),
+                                              uniform=False)
+                    except _DistanceError as exc:
+                        later = InputFileError(self.path, exc.problem, line=exc.line)
+                    prev = float(x[-1])
+            line += block.count(b"\n")
+            self._pos += len(block)
+        if later is not None:
+            raise later
+
+    def _check_distances(self, x: np.ndarray, prev: float | None, line_of: Any, *,
+                         uniform: bool = True) -> None:
         """Increasing and uniform distances (the whole read's rules), across blocks."""
         xx = x if prev is None else np.concatenate(([prev], x))
         lead = 0 if prev is None else 1
@@ -567,18 +637,19 @@ class ProfileReader:
         if bad.size:
             i = int(bad[0]) + 1
             kind = "duplicate distance" if step[i - 1] == 0 else "distance goes backwards"
-            raise InputFileError(
-                self.path, f"{kind}: {xx[i]:.10g} m follows {xx[i - 1]:.10g} m (distances "
-                "must increase)", line=line_of(i - lead))
+            raise _DistanceError(
+                1, f"{kind}: {xx[i]:.10g} m follows {xx[i - 1]:.10g} m (distances must "
+                "increase)", line_of(i - lead))
+        if not uniform:
+            return
         dev = np.abs(step - self._mean)
         off = np.flatnonzero(dev > 1e-6 * self._mean)
         if off.size:
             i = int(off[0]) + 1
-            raise InputFileError(
-                self.path, f"irregular spacing ({float(step[i - 1]):.6g} m where the file "
-                f"averages {self._mean:.6g} m): the streaming reader needs a uniform grid; "
-                "read it whole and resample it (resample_dx=, CLI --resample DX)",
-                line=line_of(i - lead))
+            raise _DistanceError(
+                2, f"irregular spacing ({float(step[i - 1]):.6g} m where the file averages "
+                f"{self._mean:.6g} m): the streaming reader needs a uniform grid; read it "
+                "whole and resample it (resample_dx=, CLI --resample DX)", line_of(i - lead))
 
     # ------------------------------------------------------------------ ERD
     def _init_erd(self, *, elevation_unit: str | None = None, distance_unit: str | None = None,
