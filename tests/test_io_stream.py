@@ -311,3 +311,30 @@ def test_random_files_read_as_whole_or_fail_alike(tmp_path: Path) -> None:
             except RoadvibError as exc:
                 results.append(str(exc))
         assert results[0] == results[1], (f, opts)
+
+
+def test_batch_chunks_from_the_stream(tmp_path: Path, iso_road) -> None:
+    """What batch would consume: the segment grid from the reader's grid and the chunk
+    windows of roadvib.batch.compute, equal to those cut from the whole read."""
+    from roadvib.batch import compute
+    from roadvib.batch.config import BatchConfig
+
+    z = _road(iso_road, 100_001)  # 2.5 km
+    f = write_profile(Profile.from_arrays(z, 0.025, start=3.0), tmp_path / "b.erd", binary=True)
+    config = BatchConfig()
+    whole = read_profile(f)
+    reader = ProfileReader(f)
+    start, end = compute.segment_grid(whole, config.segment_length_m)
+    s2, e2 = compute.segment_grid(reader, config.segment_length_m)  # type: ignore[arg-type]
+    assert start.tobytes() == s2.tobytes() and end.tobytes() == e2.tobytes()
+    ref = list(compute._chunks(whole, config, start, end))
+    per = round(config.chunk_length_m / config.segment_length_m)
+    overlap = 3.0 * config.bands.long_wave_m[1]
+    bounds = [(max(reader.start, start[i] - overlap),
+               min(reader.end, end[min(start.size, i + per) - 1] + overlap))
+              for i in range(0, start.size, per)]
+    got = list(reader.windows(bounds))
+    assert len(got) == len(ref) > 1
+    for (_, w), p in zip(ref, got, strict=True):
+        assert (p.start, p.dx, p.n_samples) == (w.start, w.dx, w.n_samples)
+        assert p.elevation.tobytes() == w.elevation.tobytes()
