@@ -402,7 +402,7 @@ class ProfileReader:
         with open(path, "rb") as fh:
             fh.seek(offset)
             for block in _whole_line_blocks(fh, self._block_bytes):
-                if block.count(b"\r") != block.count(b"\r\n"):
+                if b"\r" in block and block.count(b"\r") != block.count(b"\r\n"):
                     raise InputFileError(path, "line breaks are lone carriage returns (\\r): the "
                                          "streaming reader needs \\n or \\r\\n; read it whole",
                                          line=line + block[: block.find(b"\r")].count(b"\n"))
