@@ -56,11 +56,11 @@ import importlib
 from typing import TYPE_CHECKING, Any
 
 from roadvib.errors import AnalysisError, InputFileError, ParameterError, RoadvibError
-from roadvib.profile import Event, Profile
 
 __version__ = "0.1.0"
 
 _LAZY = {
+    "Profile": "roadvib.profile", "Event": "roadvib.profile",
     "analyze": "roadvib.analysis", "AnalysisResult": "roadvib.analysis",
     "read_profile": "roadvib.io", "write_profile": "roadvib.io",
     "iso8608_profile": "roadvib.profile.generate", "paper_undulating_road": "roadvib.profile.generate",
@@ -153,6 +153,7 @@ if TYPE_CHECKING:  # the same names for type checkers and editors
     from roadvib.decisions.tuning_problem import TuningProblem
     from roadvib.io import read_profile, write_profile
     from roadvib.plot.paper_figures import paper_figure
+    from roadvib.profile import Event, Profile
     from roadvib.profile.generate import iso8608_profile, paper_undulating_road
     from roadvib.profilometer.compare import compare_runs
     from roadvib.response.comfort import spectral_comfort

@@ -21,14 +21,13 @@ from roadvib.cli.app import (
 from roadvib.cli.progress import progress_status
 from roadvib.cli.reading import ReadOptions, reads_profile
 from roadvib.cli.vehicle_cmds import VEHICLE_HELP
-from roadvib.serialize import to_jsonable
-from roadvib.units import parse_length, parse_speed, parse_speeds
 from roadvib.vehicle import DEFAULT_VEHICLE
 
 
 def _run(source: Any, outdir: Path, *, vehicle: str, speed: str, speeds: str | None,
          segment: str, window: str, quiet: bool) -> dict:
     from roadvib.analysis import analyze
+    from roadvib.units import parse_length, parse_speed, parse_speeds
 
     v = parse_speed(speed, name="--speed")
     sweep = None if speeds is None else parse_speeds(speeds, name="--speeds")
@@ -73,6 +72,8 @@ def analyze_cmd(
 
 
 def _print(info: dict, fmt: str, quiet: bool) -> None:
+    from roadvib.serialize import to_jsonable
+
     if fmt is Format.json:
         typer.echo(json.dumps(to_jsonable(info), indent=2))
         return
@@ -111,6 +112,7 @@ def demo_cmd(
     """
     from roadvib.data import example_profile_path
     from roadvib.profile.generate import paper_undulating_road
+    from roadvib.serialize import to_jsonable
 
     t0 = time.perf_counter()
     runs = [

@@ -22,12 +22,10 @@ import typer
 from typer.core import TyperCommand, TyperGroup
 
 from roadvib.errors import RoadvibError
-from roadvib.serialize import to_jsonable
 
 __all__ = [
     "DESIGN_SPEED", "EXIT_BAD_INPUT", "EXIT_FOUND_PROBLEMS", "Format", "RoadvibCommand", "RoadvibGroup", "app", "emit",
     "finish_commands", "format_option", "output_option", "quiet_option", "speed_option", "state",
-    "to_jsonable",
 ]
 
 EXIT_FOUND_PROBLEMS = 1
@@ -168,6 +166,8 @@ def emit(
 
     ``table`` prints a rich table itself; ``csv`` returns CSV text.
     """
+    from roadvib.serialize import to_jsonable
+
     fmt = Format(fmt)
     if fmt is Format.json:
         text = json.dumps(to_jsonable(data), indent=2) + "\n"

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
 import typer
 from rich.console import Console
 from rich.table import Table
@@ -12,7 +11,6 @@ from rich.table import Table
 from roadvib.cli.app import Format, app, emit, format_option, output_option
 from roadvib.cli.reading import ReadOptions, reads_profile
 from roadvib.errors import ParameterError
-from roadvib.units import parse_length
 
 __all__ = ["coherence_cmd"]
 
@@ -44,7 +42,10 @@ def coherence_cmd(
 
     Example: roadvib coherence survey.csv --tracks left,right --segment 200m --plot coh.png
     """
+    import numpy as np
+
     from roadvib.road.coherence import TwoTrackSpectrum, two_track_spectrum
+    from roadvib.units import parse_length
 
     names = [t.strip() for t in tracks.split(",")]
     if len(names) != 2:

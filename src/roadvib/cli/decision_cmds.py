@@ -17,14 +17,11 @@ from roadvib.cli.app import (
     format_option,
     output_option,
     quiet_option,
-    to_jsonable,
 )
 from roadvib.cli.progress import progress_status
 from roadvib.cli.reading import ReadOptions, reads_profile
 from roadvib.cli.vehicle_cmds import VEHICLE_HELP
 from roadvib.errors import ParameterError
-from roadvib.io.csv_text import frame_csv_text
-from roadvib.units import parse_length, parse_speeds
 from roadvib.vehicle import DEFAULT_VEHICLE
 
 
@@ -38,6 +35,8 @@ def _floats(text: str | None, name: str) -> list[float] | None:
 
 
 def _limit(text: str, name: str, *, length: bool) -> float | None:
+    from roadvib.units import parse_length
+
     if text.strip().lower() in ("none", "off", ""):
         return None
     if length:
@@ -101,6 +100,8 @@ def tune_cmd(
     """
     from roadvib.decisions.tuning import design_map, tune
     from roadvib.decisions.tuning_problem import TuningProblem, read_bounds_toml
+    from roadvib.serialize import to_jsonable
+    from roadvib.units import parse_speeds
     from roadvib.vehicle import load_vehicle, write_vehicle_toml
 
     roads: list = [read.read(p) for p in (profiles or [])] + [c.strip().upper() for c in iso_class]
@@ -195,6 +196,9 @@ def plan_cmd(
     """
     from roadvib.analysis import plan_road
     from roadvib.decisions.plan import candidate_repairs, parse_target
+    from roadvib.io.csv_text import frame_csv_text
+    from roadvib.serialize import to_jsonable
+    from roadvib.units import parse_length, parse_speeds
     from roadvib.vehicle import load_vehicle
 
     if strategy not in ("greedy", "exact"):

@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
 import typer
 from rich.console import Console
 from rich.table import Table
@@ -13,14 +12,17 @@ from rich.table import Table
 from roadvib.cli.app import Format, app, emit, format_option, output_option
 from roadvib.cli.reading import ReadOptions, reads_profile
 from roadvib.errors import ParameterError
-from roadvib.profile import Profile
-from roadvib.units import parse_length
+
+if TYPE_CHECKING:
+    from roadvib.profile import Profile
 
 __all__ = ["profile_summary"]
 
 
 def profile_summary(profile: Profile, *, spikes: bool = True) -> dict[str, Any]:
     """What ``roadvib info`` reports about a profile, as a JSON-ready dict (SI units)."""
+    import numpy as np
+
     from roadvib.profile.quality import find_gaps, find_spikes
 
     gaps = find_gaps(profile)
@@ -156,6 +158,8 @@ def _floats(text: str, name: str, count: int | None = None) -> list[float]:
 
 
 def _lengths(text: str, name: str, count: int) -> list[float]:
+    from roadvib.units import parse_length
+
     parts = text.split(",")
     if len(parts) != count:
         raise ParameterError(name, f"needs {count} comma-separated lengths, got {text!r}")
@@ -186,8 +190,11 @@ def generate_cmd(
 
     Example: roadvib generate --iso-class C --length 2000m --dx 0.05m --seed 1 -o road.csv
     """
+    import numpy as np
+
     from roadvib.io import write_profile
     from roadvib.profile.generate import add_bump, add_undulation, iso8608_profile
+    from roadvib.units import parse_length
 
     b = None
     if band is not None:

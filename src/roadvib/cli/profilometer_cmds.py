@@ -5,13 +5,11 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import typer
 
 from roadvib.cli.app import Format, app, emit, format_option, output_option
 from roadvib.cli.reading import ReadOptions, reads_profile
 from roadvib.errors import ParameterError
-from roadvib.units import parse_length
 
 __all__ = ["profilometer_app"]
 
@@ -60,6 +58,10 @@ def response_cmd(
 
     Example: roadvib profilometer response --chord -1m,1m --format json
     """
+    import numpy as np
+
+    from roadvib.units import parse_length
+
     dev = _device(chord, weights)
     lo = parse_length(min_wavelength, name="--min-wavelength")
     hi = parse_length(max_wavelength, name="--max-wavelength")
@@ -132,6 +134,7 @@ def measure_cmd(
     Example: roadvib profilometer measure road.csv --chord -1m,1m --noise 1e-5m -o readings.csv
     """
     from roadvib.profilometer.measurement import measure
+    from roadvib.units import parse_length
 
     dev = _device(chord, weights)
     sigma = parse_length(noise, name="--noise", positive=False)
@@ -175,6 +178,7 @@ def reconstruct_cmd(
     """
     from roadvib.profilometer.reconstruct import reconstruct
     from roadvib.standards.iso_8608 import gd_n0_of_class
+    from roadvib.units import parse_length
 
     dev = _device(chord, weights)
     if method not in ("wiener", "tikhonov"):

@@ -21,15 +21,14 @@ import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, fields
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import typer
 
 from roadvib.errors import ParameterError
-from roadvib.profile import Profile
-from roadvib.road.plausibility import ImplausibleProfileError
-from roadvib.profile.quality import DataWarning
-from roadvib.units import parse_length
+
+if TYPE_CHECKING:
+    from roadvib.profile import Profile
 
 __all__ = ["READ_OPTION_NAMES", "ReadOptions", "read_profile_option", "reads_profile"]
 
@@ -74,6 +73,7 @@ class ReadOptions:
         does not take (e.g. ``--elevation-unit`` on an OpenCRG file, which stores metres).
         """
         from roadvib.io import detect_format
+        from roadvib.units import parse_length
 
         fmt = detect_format(path)
         kw: dict[str, Any] = {"on_gaps": on_gaps}
@@ -100,6 +100,8 @@ class ReadOptions:
     def read(self, path: str | Path, *, on_gaps: str = "error", **options: Any) -> Profile:
         """Read ``path`` with these options (``options``: further reader keywords)."""
         from roadvib.io import read_profile
+        from roadvib.profile.quality import DataWarning
+        from roadvib.road.plausibility import ImplausibleProfileError
 
         kw = {**self.reader_kwargs(path, on_gaps=on_gaps), **options}
         try:

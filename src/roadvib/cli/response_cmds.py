@@ -5,9 +5,8 @@ from __future__ import annotations
 
 import io
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
 import typer
 
 from roadvib.cli.app import (
@@ -23,7 +22,9 @@ from roadvib.cli.reading import ReadOptions, reads_profile
 from roadvib.cli.tables import print_grid
 from roadvib.cli.vehicle_cmds import VEHICLE_HELP
 from roadvib.errors import ParameterError
-from roadvib.units import parse_length, parse_speed, parse_speeds
+
+if TYPE_CHECKING:
+    import numpy as np
 
 __all__ = ["locate_cmd", "response_cmd"]
 
@@ -99,6 +100,8 @@ def response_cmd(
     *,
     read: ReadOptions,
 ) -> None:
+    import numpy as np
+
     from roadvib.response.comfort import spectral_comfort
     from roadvib.response.critical import (
         critical_speeds,
@@ -107,6 +110,7 @@ def response_cmd(
     )
     from roadvib.response.spectral import response
     from roadvib.road.input_spectrum import COHERENCE_MODELS, RoadSpectrum
+    from roadvib.units import parse_length, parse_speed, parse_speeds
     from roadvib.vehicle import load_vehicle
 
     given = [x is not None for x in (profile, iso_class, gd_n0)]
@@ -241,6 +245,7 @@ def locate_cmd(
     read: ReadOptions,
 ) -> None:
     from roadvib.decisions.locate import locate
+    from roadvib.units import parse_length, parse_speed
 
     prof = read.read(profile)
     res = locate(

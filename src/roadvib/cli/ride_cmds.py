@@ -9,20 +9,21 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import typer
 
 from roadvib.cli.app import EXIT_FOUND_PROBLEMS, Format, app, emit, format_option, output_option
 from roadvib.cli.reading import ReadOptions, reads_profile
 from roadvib.errors import AnalysisError, ParameterError
-from roadvib.io.csv_text import csv_text
-from roadvib.units import m_per_km_from_in_per_mi, parse_length
 
 __all__ = ["localized_cmd", "parse_iri_value", "ride_columns", "straightedge_cmd"]
 
 
 def parse_iri_value(text: str, *, name: str) -> float:
     """An IRI value with unit (``2.5``, ``2.5m/km``, ``2.5mm/m``, ``160in/mi``) in m/km."""
+    import numpy as np
+
+    from roadvib.units import m_per_km_from_in_per_mi
+
     raw = str(text).strip().lower().replace(" ", "")
     scale = 1.0
     for suffix, factor in (("in/mi", None), ("m/km", 1.0), ("mm/m", 1.0)):
@@ -47,6 +48,8 @@ def ride_columns(profile: Any, out: dict[str, Any], *, segment_length: float,
     ``pi_in_per_mi``/``pi_mm_per_km`` (one value per blanking band 0, 0.1, 0.2 in; ``None``
     when the profile is shorter than the 25 ft profilograph) and per track ``bumps``.
     """
+    import numpy as np
+
     from roadvib.road.profilograph import BLANKING_BANDS_M, profilograph_pi
     from roadvib.road.ride_number import ride_number_segments
 
@@ -120,7 +123,9 @@ def localized_cmd(
     *,
     read: ReadOptions,
 ) -> int:
+    from roadvib.io.csv_text import csv_text
     from roadvib.road.localized import localized_roughness
+    from roadvib.units import parse_length
 
     b = parse_length(base, name="--base")
     thr = parse_iri_value(threshold, name="--threshold")
@@ -172,7 +177,9 @@ def straightedge_cmd(
     *,
     read: ReadOptions,
 ) -> int:
+    from roadvib.io.csv_text import csv_text
     from roadvib.road.straightedge import straightedge
+    from roadvib.units import parse_length
 
     le = parse_length(length, name="--length")
     thr = parse_length(threshold, name="--threshold")

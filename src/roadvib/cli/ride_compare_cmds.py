@@ -14,13 +14,13 @@ import typer
 from roadvib.cli.app import EXIT_FOUND_PROBLEMS, Format, app, emit, format_option, output_option
 from roadvib.cli.reading import ReadOptions, reads_profile
 from roadvib.errors import ParameterError
-from roadvib.io.csv_text import csv_text
-from roadvib.units import in_per_mi_from_m_per_km, parse_length
 
 __all__ = ["compare_cmd", "grind_cmd"]
 
 
 def _sections(texts: list[str] | None) -> list[tuple[float, float]] | None:
+    from roadvib.units import parse_length
+
     if not texts:
         return None
     out = []
@@ -63,6 +63,8 @@ def grind_cmd(
     read: ReadOptions,
 ) -> None:
     from roadvib.decisions.grinding import grind, parse_grind_target
+    from roadvib.io.csv_text import csv_text
+    from roadvib.units import in_per_mi_from_m_per_km, parse_length
 
     def opt_len(text: str, name: str) -> float | None:
         return None if text.strip().lower() == "none" else parse_length(text, name=name)
@@ -144,7 +146,9 @@ def compare_cmd(
     *,
     read: ReadOptions,
 ) -> int:
+    from roadvib.io.csv_text import csv_text
     from roadvib.profilometer.compare import compare_runs
+    from roadvib.units import parse_length
 
     if len(runs) + (reference is not None) < 2:
         raise ParameterError("RUN", "give two runs or more, or one run and --reference REF")

@@ -7,13 +7,11 @@ import io
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import typer
 
 from roadvib.cli.app import Format, app, emit, format_option, output_option
 from roadvib.cli.reading import ReadOptions, reads_profile
 from roadvib.errors import ParameterError
-from roadvib.units import in_per_mi_from_m_per_km, parse_length
 
 __all__ = ["iri_cmd", "iri_report", "psd_cmd", "psd_report"]
 
@@ -40,6 +38,7 @@ def iri_report(profile: Any, *, segment_length: float, half_car: bool = False,
                classes: list[tuple[float, str]] | None = None) -> dict[str, Any]:
     """JSON-ready IRI result of ``roadvib iri`` (m/km, with in/mi copies)."""
     from roadvib.road.roughness import classify_iri, iri_segments
+    from roadvib.units import in_per_mi_from_m_per_km
 
     r = iri_segments(profile, segment_length=segment_length, half_car=half_car)
     tracks = []
@@ -103,6 +102,8 @@ def iri_cmd(
     *,
     read: ReadOptions,
 ) -> None:
+    from roadvib.units import parse_length
+
     seg = parse_length(segment or "100m", name="--segment")
     table_rows = _parse_classes(classes)
     profile = read.read(file)
@@ -217,7 +218,10 @@ def psd_cmd(
     *,
     read: ReadOptions,
 ) -> None:
+    import numpy as np
+
     from roadvib.road.spectrum import psd
+    from roadvib.units import parse_length
 
     if bands not in (1, 3):
         raise ParameterError("--bands", f"must be 1 or 3, got {bands}")

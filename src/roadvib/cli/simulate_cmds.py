@@ -7,7 +7,6 @@ import io
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import typer
 
 from roadvib.cli.app import (
@@ -23,7 +22,6 @@ from roadvib.cli.progress import progress_status
 from roadvib.cli.reading import ReadOptions, reads_profile
 from roadvib.cli.vehicle_cmds import VEHICLE_HELP
 from roadvib.errors import ParameterError
-from roadvib.units import parse_length, parse_speed
 
 __all__ = ["simulate_cmd"]
 
@@ -66,9 +64,12 @@ def simulate_cmd(
     *,
     read: ReadOptions,
 ) -> None:
+    import numpy as np
+
     from roadvib.response.comfort import DEFAULT_SEATS, SeatPoint, seat_outputs, time_comfort
     from roadvib.response.spectral import default_outputs
     from roadvib.response.timedomain import simulate
+    from roadvib.units import parse_length, parse_speed
     from roadvib.vehicle import load_vehicle
 
     v = parse_speed(speed, name="--speed")

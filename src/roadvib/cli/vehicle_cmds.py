@@ -6,7 +6,6 @@ import io
 from enum import StrEnum
 from pathlib import Path
 
-import numpy as np
 import typer
 from rich.console import Console
 from rich.table import Table
@@ -15,7 +14,6 @@ from roadvib.cli.app import Format, app, emit, format_option, output_option, spe
 from roadvib.cli.tables import print_grid
 from roadvib.errors import ParameterError
 from roadvib.limits import check_allocation
-from roadvib.units import parse_speed
 from roadvib.vehicle import DEFAULT_VEHICLE
 
 vehicle_app = typer.Typer(
@@ -96,6 +94,8 @@ def modes_cmd(
 
     Example: roadvib modes --vehicle barbosa2012 --format json
     """
+    import numpy as np
+
     from roadvib.vehicle import load_vehicle
     v = load_vehicle(vehicle)
     modes = v.modes()
@@ -134,6 +134,9 @@ def frf_cmd(
 
     Example: roadvib frf --speed 120km/h --outputs heave,pitch --kind inertance --format json
     """
+    import numpy as np
+
+    from roadvib.units import parse_speed
     from roadvib.vehicle import load_vehicle
     v = load_vehicle(vehicle)
     vs = parse_speed(speed, name="--speed")
