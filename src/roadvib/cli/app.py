@@ -105,10 +105,42 @@ def _no_type(ctx: Any) -> None:
     return None
 
 
+class _NoneFirst:
+    """The runtime coercion of one Typer parameter, built when a value other than None
+    reaches it.
+
+    Typer 0.2x coerces every parameter value through a runtime parameter that it builds on
+    first use, importing pydantic (~80 ms), also for a value of None that it then returns
+    unchanged. Without this, ``roadvib iri --help`` paid that import for the root group's
+    unset ``--help``/``--install-completion`` options. The result is the same: None stays
+    None (``()`` for a multiple parameter, as Typer does), any other value goes to Typer's
+    own runtime parameter.
+    """
+
+    __slots__ = ("_real",)
+
+    def __init__(self) -> None:
+        self._real: Any = None
+
+    def coerce(self, value: Any, param: Any, ctx: Any) -> Any:
+        if value is None:
+            return () if param.multiple or param.nargs == -1 else None
+        if self._real is None:
+            from typer._coercion import build_runtime_param
+
+            self._real = build_runtime_param(param.type_descriptor)
+        return self._real.coerce(value, param=param, ctx=ctx)
+
+
 def _metavars(params: list[Any]) -> list[Any]:
     """Metavars (``FILE``, ``SPEED``…) instead of Python type names in help: flags show
-    none, arguments only their name, other parameters without one their name in capitals."""
+    none, arguments only their name, other parameters without one their name in capitals.
+
+    Parameters of Typer 0.2x also get :class:`_NoneFirst` coercion (no pydantic import
+    for parameters that were not given)."""
     for p in params:
+        if getattr(p, "_runtime_param", False) is None and hasattr(p, "type_descriptor"):
+            p._runtime_param = _NoneFirst()
         if getattr(p, "param_type_name", "") == "argument":
             p.display_type_rich = _no_type  # FILE says it all
         if getattr(p, "metavar", None) is not None:

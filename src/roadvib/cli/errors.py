@@ -12,16 +12,24 @@ from __future__ import annotations
 import difflib
 import importlib
 import re
+import sys
 from typing import Any
 
 __all__ = ["ABORT_TYPES", "EXIT_TYPES", "HELP_TYPES", "USAGE_TYPES", "error_line", "usage_line"]
 
 
 def _classes(*dotted: str) -> tuple[type[BaseException], ...]:
-    """The classes named ``module:Class`` that exist in the installed packages."""
+    """The classes named ``module:Class`` that exist in the installed packages.
+
+    A module of the ``click`` package counts only when ``click`` is already imported: a
+    Typer that raises Click's classes imports Click itself (the Typer modules are looked
+    up first), and one that bundles its own Click does not need it (~10 ms at start-up).
+    """
     found: list[type[BaseException]] = []
     for name in dotted:
         mod, _, cls = name.partition(":")
+        if mod.partition(".")[0] == "click" and "click" not in sys.modules:
+            continue
         try:
             obj = getattr(importlib.import_module(mod), cls)
         except (ImportError, AttributeError):
