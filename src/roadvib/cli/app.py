@@ -11,8 +11,10 @@ had failed files); 2 bad input (file, parameter, option). A user error prints on
 
 from __future__ import annotations
 
+import importlib
 import json
 import sys
+import types
 from collections.abc import Callable, Mapping
 from enum import StrEnum
 from pathlib import Path
@@ -152,11 +154,63 @@ def _metavars(params: list[Any]) -> list[Any]:
     return params
 
 
+def _deferred_class(module: str, name: str) -> type:
+    """A stand-in for class ``module.name``: calling it, or reading any attribute of it,
+    imports ``module`` and uses the real class."""
+
+    def real() -> Any:
+        return getattr(importlib.import_module(module), name)
+
+    class _Meta(type):
+        def __getattr__(cls, attr: str) -> Any:
+            return getattr(real(), attr)
+
+    class _Deferred(metaclass=_Meta):
+        def __new__(cls, *args: Any, **kwargs: Any) -> Any:
+            return real()(*args, **kwargs)
+
+    _Deferred.__name__ = _Deferred.__qualname__ = name
+    _Deferred.__module__ = module
+    return _Deferred
+
+
+def _import_rich_help() -> None:
+    """Import ``typer.rich_utils`` (the help formatter) without importing ``rich.markdown``
+    and ``rich.traceback`` (markdown-it and pygments, ~40 ms of every help screen).
+
+    The formatter imports both at its top but uses ``Markdown`` only with
+    ``rich_markup_mode="markdown"`` and ``Traceback`` only for pretty exceptions, neither
+    of which roadvib uses; it gets stand-ins that import the real classes when used. The
+    stand-in modules are removed again, so a later ``import rich.markdown`` gets the real one.
+    """
+    if "typer.rich_utils" in sys.modules:
+        return
+    stubs = {}
+    for module, name in (("rich.markdown", "Markdown"), ("rich.traceback", "Traceback")):
+        if module not in sys.modules:
+            stub = types.ModuleType(module)
+            setattr(stub, name, _deferred_class(module, name))
+            stubs[module] = stub
+    sys.modules.update(stubs)
+    try:
+        importlib.import_module("typer.rich_utils")
+    except ImportError:  # no rich: Typer formats plain help itself
+        pass
+    finally:
+        for module, stub in stubs.items():
+            if sys.modules.get(module) is stub:
+                del sys.modules[module]
+
+
 class RoadvibCommand(TyperCommand):
     """A Typer command whose help shows metavars, not Python type names."""
 
     def get_params(self, ctx: Any) -> list[Any]:
         return _metavars(super().get_params(ctx))
+
+    def format_help(self, ctx: Any, formatter: Any) -> None:
+        _import_rich_help()
+        super().format_help(ctx, formatter)
 
 
 class RoadvibGroup(TyperGroup):
@@ -164,6 +218,10 @@ class RoadvibGroup(TyperGroup):
 
     def get_params(self, ctx: Any) -> list[Any]:
         return _metavars(super().get_params(ctx))
+
+    def format_help(self, ctx: Any, formatter: Any) -> None:
+        _import_rich_help()
+        super().format_help(ctx, formatter)
 
 
 def finish_commands(typer_app: typer.Typer) -> None:
