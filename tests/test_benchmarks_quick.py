@@ -29,7 +29,8 @@ def _run(name: str, flag: str) -> str:
 
 
 @pytest.mark.parametrize(("name", "flag"), [("iri.py", "--quick"), ("frf.py", "--quick"),
-                                            ("ride.py", "--quick"), ("compare.py", "--tiny")])
+                                            ("ride.py", "--quick"), ("compare.py", "--tiny"),
+                                            ("startup.py", "--quick")])
 def test_benchmark_runs(name: str, flag: str) -> None:
     assert _run(name, flag).strip()
 
