@@ -49,7 +49,7 @@ _PACKAGES = {
     "standards": "core", "profile": "profile", "io": "io", "road": "road",
     "profilometer": "profilometer", "vehicle": "vehicle", "response": "response",
     "decisions": "decisions", "plot": "presentation", "report": "report", "batch": "batch",
-    "cli": "cli",
+    "cli": "cli", "__main__": "cli",
 }
 
 
