@@ -108,30 +108,24 @@ def _no_type(ctx: Any) -> None:
 
 
 class _NoneFirst:
-    """The runtime coercion of one Typer parameter, built when a value other than None
-    reaches it.
+    """Typer 0.2x coercion of a parameter's value, that imports nothing for a value of None.
 
-    Typer 0.2x coerces every parameter value through a runtime parameter that it builds on
-    first use, importing pydantic (~80 ms), also for a value of None that it then returns
-    unchanged. Without this, ``roadvib iri --help`` paid that import for the root group's
-    unset ``--help``/``--install-completion`` options. The result is the same: None stays
-    None (``()`` for a multiple parameter, as Typer does), any other value goes to Typer's
-    own runtime parameter.
+    Typer coerces every value through a runtime parameter that it builds on first use,
+    importing pydantic (~80 ms), even a value of None that it then returns unchanged: so
+    ``roadvib iri --help`` paid that import for the root group's unset ``--help`` and
+    ``--install-completion``. This returns None as Typer does (``()`` for a multiple
+    parameter); any other value makes Typer build its own runtime parameter, which replaces
+    this one for good.
     """
-
-    __slots__ = ("_real",)
-
-    def __init__(self) -> None:
-        self._real: Any = None
 
     def coerce(self, value: Any, param: Any, ctx: Any) -> Any:
         if value is None:
             return () if param.multiple or param.nargs == -1 else None
-        if self._real is None:
-            from typer._coercion import build_runtime_param
+        param._runtime_param = None
+        return param.get_runtime_param().coerce(value, param=param, ctx=ctx)
 
-            self._real = build_runtime_param(param.type_descriptor)
-        return self._real.coerce(value, param=param, ctx=ctx)
+
+_NONE_FIRST = _NoneFirst()
 
 
 def _metavars(params: list[Any]) -> list[Any]:
@@ -141,8 +135,8 @@ def _metavars(params: list[Any]) -> list[Any]:
     Parameters of Typer 0.2x also get :class:`_NoneFirst` coercion (no pydantic import
     for parameters that were not given)."""
     for p in params:
-        if getattr(p, "_runtime_param", False) is None and hasattr(p, "type_descriptor"):
-            p._runtime_param = _NoneFirst()
+        if getattr(p, "_runtime_param", False) is None and hasattr(p, "get_runtime_param"):
+            p._runtime_param = _NONE_FIRST
         if getattr(p, "param_type_name", "") == "argument":
             p.display_type_rich = _no_type  # FILE says it all
         if getattr(p, "metavar", None) is not None:
@@ -194,8 +188,6 @@ def _import_rich_help() -> None:
     sys.modules.update(stubs)
     try:
         importlib.import_module("typer.rich_utils")
-    except ImportError:  # no rich: Typer formats plain help itself
-        pass
     finally:
         for module, stub in stubs.items():
             if sys.modules.get(module) is stub:
