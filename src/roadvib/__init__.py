@@ -4,7 +4,7 @@ Implements Barbosa (2012), "Vehicle vibration response subjected to longwave mea
 pavement irregularity", and goes beyond it. SI units throughout (m, s, m/s, Hz).
 
 The names below are the documented API (``roadvib.__all__``); each is imported on first
-use, so that ``import roadvib`` stays light (no matplotlib, scipy or numba). Everything
+use, so that ``import roadvib`` stays light (no numpy, matplotlib, scipy or numba). Everything
 else lives in the submodules named in brackets.
 
 The main job

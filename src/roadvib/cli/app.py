@@ -4,6 +4,12 @@ Each command group lives in its own module (``vehicle_cmds.py``, ``profile_cmds.
 and registers itself on :data:`app` at import; :mod:`roadvib.cli` imports them all.
 Commands only parse, call the library, format and return an exit code.
 
+Start-up stays light: a command module imports at its top only typer, rich and the CLI's
+own modules (and ``roadvib.errors``, ``roadvib.limits``, ``roadvib.vehicle``); numpy,
+``roadvib.units`` and the rest of the library are imported inside the commands, so that
+``import roadvib.cli`` and every ``--help`` load no numerical back end
+(``tests/test_cli_light.py``; timings: ``benchmarks/startup.py``).
+
 Exit codes: 0 ok; 1 the analysis found problems the user asked to fail on (or a batch
 had failed files); 2 bad input (file, parameter, option). A user error prints one line
 ``roadvib: error: …`` on stderr and no traceback (``roadvib --debug …`` shows it).
