@@ -100,11 +100,13 @@ def tune_cmd(
     """
     from roadvib.decisions.tuning import design_map, tune
     from roadvib.decisions.tuning_problem import TuningProblem, read_bounds_toml
+    from roadvib.road.input_spectrum import RoadSpectrum
     from roadvib.serialize import to_jsonable
     from roadvib.units import parse_speeds
     from roadvib.vehicle import load_vehicle, write_vehicle_toml
 
-    roads: list = [read.read(p) for p in (profiles or [])] + [c.strip().upper() for c in iso_class]
+    roads = ([RoadSpectrum.from_profile(read.read(p)) for p in (profiles or [])]
+             + [RoadSpectrum.iso_class(c.strip().upper()) for c in iso_class])
     if not roads:
         raise ParameterError("roads", "give PROFILE files or --iso-class (e.g. --iso-class C)")
     problem = TuningProblem(
@@ -145,7 +147,7 @@ def tune_cmd(
             t.add_column(col)
         for i, k in enumerate(problem.variables):
             t.add_row(k, f"{problem.start[i]:.5g}", f"{result.values[i]:.5g}",
-                      f"{problem.lower[i]:.4g}-{problem.upper[i]:.4g}", f"{result.sensitivity[k]['objective']:+.3f}")
+                      f"{problem.lower[i]:.4g}-{problem.upper[i]:.4g}", f"{result.sensitivity.objective[i]:+.3f}")
         con.print(t)
         s, o = data["start"], data["optimum"]
         lim_t = "none" if problem.travel_limit_m is None else f"{problem.travel_limit_m * 1e3:.0f} mm"
@@ -200,8 +202,9 @@ def plan_cmd(
     from roadvib.serialize import to_jsonable
     from roadvib.units import parse_length, parse_speeds
     from roadvib.vehicle import load_vehicle
+    from roadvib.vocab import PLAN_STRATEGIES
 
-    if strategy not in ("greedy", "exact"):
+    if strategy not in PLAN_STRATEGIES:
         raise ParameterError("--strategy", f"choose greedy or exact, got {strategy!r}")
     prof = read.read(profile)
     v = parse_speeds(speed, name="--speed")
@@ -217,9 +220,9 @@ def plan_cmd(
                 raise ParameterError("--section", f"expected START..END, got {s!r}")
             secs.append((parse_length(a.strip(), name="--section", positive=False),
                          parse_length(b.strip(), name="--section")))
-        cands = candidate_repairs(prof, float(v[0]), vehicle=model, sections=secs)
+        cands = candidate_repairs(model, prof, float(v[0]), sections=secs)
     with progress_status(quiet, "planning repairs"):
-        result = plan_road(prof, v, target=tgt, vehicle=model, candidates=cands, cost_per_m=cost_per_m,
+        result = plan_road(model, prof, v, target=tgt, candidates=cands, cost_per_m=cost_per_m,
                            traffic=traffic, strategy=strategy, window_m=win_m)
     data = result.to_dict()
     rt = result.target

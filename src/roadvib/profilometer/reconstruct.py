@@ -57,7 +57,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 import scipy.fft as sfft
@@ -68,6 +68,7 @@ from roadvib.profile import Profile
 from roadvib.profilometer.measurement import ChordDevice
 from roadvib.results import concise_repr, table_frame
 from roadvib.standards.iso_8608 import CLASS_GD_N0, N0
+from roadvib.vocab import ReconstructResample, Regularisation
 
 __all__ = [
     "Band",
@@ -153,7 +154,7 @@ class InverseFilter:
     dx: float
     band: Band
     noise: float
-    method: str
+    method: Regularisation
     reference_gd_n0: float
     waviness: float
     epsilon: float | None
@@ -172,7 +173,7 @@ class InverseFilter:
         *,
         band: Band | None = None,
         noise: float = 1e-5,
-        method: Literal["wiener", "tikhonov"] = "wiener",
+        method: Regularisation = "wiener",
         reference_gd_n0: float = CLASS_GD_N0["A"],
         waviness: float = 2.0,
         epsilon: float | None = None,
@@ -419,8 +420,10 @@ class Reconstruction:
         """Chainages (m) of the reliable part: ``edge_m`` in from each end."""
         return self.profile.start + self.edge_m, self.profile.end - self.edge_m
 
-    def summary(self) -> dict[str, Any]:
-        """Plain dict for JSON/tables (SI units in the key names)."""
+    __repr__ = concise_repr
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dictionary: the design and what it recovers (SI units in the key names)."""
         f = self.filter
         return {
             "device": {"offsets_m": list(f.device.offsets), "weights": list(f.device.weights)},
@@ -445,12 +448,6 @@ class Reconstruction:
             "start_m": self.profile.start,
         }
 
-    __repr__ = concise_repr
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dictionary: :meth:`summary` (the design and what it recovers)."""
-        return self.summary()
-
     def to_frame(self) -> Any:
         """:class:`pandas.DataFrame` of the reconstructed profile: ``distance_m`` and one
         elevation column per track (m), ``reliable`` inside :attr:`valid_range`."""
@@ -469,12 +466,12 @@ def reconstruct(
     min_wavelength: float = 0.2,
     max_wavelength: float = 100.0,
     noise: float = 1e-5,
-    method: Literal["wiener", "tikhonov"] = "wiener",
+    method: Regularisation = "wiener",
     reference_gd_n0: float = CLASS_GD_N0["A"],
     waviness: float = 2.0,
     epsilon: float | None = None,
     resample: float | None = None,
-    resample_method: Literal["anti-alias", "average"] = "anti-alias",
+    resample_method: ReconstructResample = "anti-alias",
     chunk: int | None = None,
 ) -> Reconstruction:
     """Recover the road elevation from chord readings.
@@ -522,9 +519,9 @@ def reconstruct(
     >>> dev = ChordDevice.symmetric(1.0)
     >>> rec = reconstruct(measure(road, dev), dev, max_wavelength=100)
     >>> lo, hi = rec.valid_range
-    >>> mid = rec.profile.crop(lo, hi)
-    >>> err = mid.track(0) - road.crop(lo, hi).track(0)
-    >>> bool(np.sqrt(np.mean(err**2)) < 1e-4)
+    >>> mid = rec.profile.crop(lo + 500, hi - 500)  # the ends' reflection fades over a few 100 m
+    >>> err = mid.track(0) - road.crop(lo + 500, hi - 500).track(0)
+    >>> bool(np.sqrt(np.mean(err**2)) < 1e-5)
     True
     """
     z = readings.elevation
