@@ -14,13 +14,12 @@ from typing import TYPE_CHECKING, Any
 DEFAULT_VEHICLE = "barbosa2012"
 """Name of the default built-in vehicle (the paper's half car)."""
 
-from roadvib.vehicle.base import Mode, OutputSpec, SystemMatrices, VehicleModel, require_vehicle  # noqa: E402
-
-# The modules built on pydantic (the parameter classes and the library) are loaded on first
-# use of one of their names (PEP 562): `import roadvib.vehicle` (the CLI's help screens,
-# which need only DEFAULT_VEHICLE) then takes about 0.09 s instead of 0.2 s when everything
-# is imported (python -X importtime, best of 7; pydantic is most of the difference).
+# The submodules are loaded on first use of one of their names (PEP 562): `import
+# roadvib.vehicle` (the CLI's help screens, which need only DEFAULT_VEHICLE) then imports
+# neither numpy (base) nor pydantic (the parameter classes and the library).
 _LAZY = {
+    "Mode": "base", "OutputSpec": "base", "SystemMatrices": "base", "VehicleModel": "base",
+    "require_vehicle": "base",
     "FullCar": "full", "FullCarParams": "full", "HalfCar": "half", "HalfCarParams": "half",
     "BUILTIN_VEHICLES": "library", "MODEL_TYPES": "library", "builtin_vehicle": "library",
     "load_vehicle": "library", "read_vehicle_toml": "library",
@@ -31,6 +30,7 @@ _LAZY = {
 }
 
 if TYPE_CHECKING:
+    from roadvib.vehicle.base import Mode, OutputSpec, SystemMatrices, VehicleModel, require_vehicle
     from roadvib.vehicle.full import FullCar, FullCarParams
     from roadvib.vehicle.half import HalfCar, HalfCarParams
     from roadvib.vehicle.library import (
