@@ -4,6 +4,12 @@ Each command group lives in its own module (``vehicle_cmds.py``, ``profile_cmds.
 and registers itself on :data:`app` at import; :mod:`roadvib.cli` imports them all.
 Commands only parse, call the library, format and return an exit code.
 
+Start-up stays light: a command module imports at its top only typer, rich and the CLI's
+own modules (and ``roadvib.errors``, ``roadvib.limits``, ``roadvib.vehicle``); numpy,
+``roadvib.units`` and the rest of the library are imported inside the commands, so that
+``import roadvib.cli`` and every ``--help`` load no numerical back end
+(``tests/test_cli_light.py``; timings: ``benchmarks/startup.py``).
+
 Exit codes: 0 ok; 1 the analysis found problems the user asked to fail on (or a batch
 had failed files); 2 bad input (file, parameter, option). A user error prints one line
 ``roadvib: error: …`` on stderr and no traceback (``roadvib --debug …`` shows it).
@@ -11,8 +17,10 @@ had failed files); 2 bad input (file, parameter, option). A user error prints on
 
 from __future__ import annotations
 
+import importlib
 import json
 import sys
+import types
 from collections.abc import Callable, Mapping
 from enum import StrEnum
 from pathlib import Path
@@ -22,12 +30,10 @@ import typer
 from typer.core import TyperCommand, TyperGroup
 
 from roadvib.errors import RoadvibError
-from roadvib.serialize import to_jsonable
 
 __all__ = [
     "DESIGN_SPEED", "EXIT_BAD_INPUT", "EXIT_FOUND_PROBLEMS", "Format", "RoadvibCommand", "RoadvibGroup", "app", "emit",
     "finish_commands", "format_option", "output_option", "quiet_option", "speed_option", "state",
-    "to_jsonable",
 ]
 
 EXIT_FOUND_PROBLEMS = 1
@@ -107,10 +113,36 @@ def _no_type(ctx: Any) -> None:
     return None
 
 
+class _NoneFirst:
+    """Typer 0.2x coercion of a parameter's value, that imports nothing for a value of None.
+
+    Typer coerces every value through a runtime parameter that it builds on first use,
+    importing pydantic (~80 ms), even a value of None that it then returns unchanged: so
+    ``roadvib iri --help`` paid that import for the root group's unset ``--help`` and
+    ``--install-completion``. This returns None as Typer does (``()`` for a multiple
+    parameter); any other value makes Typer build its own runtime parameter, which replaces
+    this one for good.
+    """
+
+    def coerce(self, value: Any, param: Any, ctx: Any) -> Any:
+        if value is None:
+            return () if param.multiple or param.nargs == -1 else None
+        param._runtime_param = None
+        return param.get_runtime_param().coerce(value, param=param, ctx=ctx)
+
+
+_NONE_FIRST = _NoneFirst()
+
+
 def _metavars(params: list[Any]) -> list[Any]:
     """Metavars (``FILE``, ``SPEED``…) instead of Python type names in help: flags show
-    none, arguments only their name, other parameters without one their name in capitals."""
+    none, arguments only their name, other parameters without one their name in capitals.
+
+    Parameters of Typer 0.2x also get :class:`_NoneFirst` coercion (no pydantic import
+    for parameters that were not given)."""
     for p in params:
+        if getattr(p, "_runtime_param", False) is None and hasattr(p, "get_runtime_param"):
+            p._runtime_param = _NONE_FIRST
         if getattr(p, "param_type_name", "") == "argument":
             p.display_type_rich = _no_type  # FILE says it all
         if getattr(p, "metavar", None) is not None:
@@ -122,11 +154,61 @@ def _metavars(params: list[Any]) -> list[Any]:
     return params
 
 
+def _deferred_class(module: str, name: str) -> type:
+    """A stand-in for class ``module.name``: calling it, or reading any attribute of it,
+    imports ``module`` and uses the real class."""
+
+    def real() -> Any:
+        return getattr(importlib.import_module(module), name)
+
+    class _Meta(type):
+        def __getattr__(cls, attr: str) -> Any:
+            return getattr(real(), attr)
+
+    class _Deferred(metaclass=_Meta):
+        def __new__(cls, *args: Any, **kwargs: Any) -> Any:
+            return real()(*args, **kwargs)
+
+    _Deferred.__name__ = _Deferred.__qualname__ = name
+    _Deferred.__module__ = module
+    return _Deferred
+
+
+def _import_rich_help() -> None:
+    """Import ``typer.rich_utils`` (the help formatter) without importing ``rich.markdown``
+    and ``rich.traceback`` (markdown-it and pygments, ~40 ms of every help screen).
+
+    The formatter imports both at its top but uses ``Markdown`` only with
+    ``rich_markup_mode="markdown"`` and ``Traceback`` only for pretty exceptions, neither
+    of which roadvib uses; it gets stand-ins that import the real classes when used. The
+    stand-in modules are removed again, so a later ``import rich.markdown`` gets the real one.
+    """
+    if "typer.rich_utils" in sys.modules:
+        return
+    stubs = {}
+    for module, name in (("rich.markdown", "Markdown"), ("rich.traceback", "Traceback")):
+        if module not in sys.modules:
+            stub = types.ModuleType(module)
+            setattr(stub, name, _deferred_class(module, name))
+            stubs[module] = stub
+    sys.modules.update(stubs)
+    try:
+        importlib.import_module("typer.rich_utils")
+    finally:
+        for module, stub in stubs.items():
+            if sys.modules.get(module) is stub:
+                del sys.modules[module]
+
+
 class RoadvibCommand(TyperCommand):
     """A Typer command whose help shows metavars, not Python type names."""
 
     def get_params(self, ctx: Any) -> list[Any]:
         return _metavars(super().get_params(ctx))
+
+    def format_help(self, ctx: Any, formatter: Any) -> None:
+        _import_rich_help()
+        super().format_help(ctx, formatter)
 
 
 class RoadvibGroup(TyperGroup):
@@ -134,6 +216,10 @@ class RoadvibGroup(TyperGroup):
 
     def get_params(self, ctx: Any) -> list[Any]:
         return _metavars(super().get_params(ctx))
+
+    def format_help(self, ctx: Any, formatter: Any) -> None:
+        _import_rich_help()
+        super().format_help(ctx, formatter)
 
 
 def finish_commands(typer_app: typer.Typer) -> None:
@@ -168,6 +254,8 @@ def emit(
 
     ``table`` prints a rich table itself; ``csv`` returns CSV text.
     """
+    from roadvib.serialize import to_jsonable
+
     fmt = Format(fmt)
     if fmt is Format.json:
         text = json.dumps(to_jsonable(data), indent=2) + "\n"
