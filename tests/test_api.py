@@ -45,6 +45,7 @@ NOT_RESULTS = {
     "roadvib.batch.inputs.FileTask": "an input file of a batch",
     "roadvib.batch.store.StoredResult": "internal record of what the batch store holds for one input",
     "roadvib.decisions.grinding.GrindTarget": "an input target of a grinding plan",
+    "roadvib.io.stream.ProfileChunk": "a piece of an input profile being read (holds a Profile)",
 }
 
 
