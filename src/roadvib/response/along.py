@@ -42,6 +42,7 @@ from roadvib.results import concise_repr, table_frame
 from roadvib.road.input_spectrum import DEFAULT_BAND, check_band
 from roadvib.standards import iso_2631_1
 from roadvib.vehicle.base import VehicleModel, require_vehicle
+from roadvib.vehicle.frf import FRF
 
 __all__ = ["AlongRoad", "ComfortAlong", "comfort_along", "comfort_outputs", "response_along"]
 
@@ -75,16 +76,12 @@ class AlongRoad:
 
 def _transfer(model: VehicleModel, n: np.ndarray, speed: float, outputs: Sequence[str]) -> np.ndarray:
     """``H(n)`` at spatial frequencies ``n`` (cycles/m) for one speed, ``(o, n)``; for a
-    vehicle on several tracks, one FRF per track (the sum over that track's inputs),
-    ``(g, o, n)``."""
-    Y = model.output_receptance(n * speed, outputs)  # (k, o, m)
-    tracks = np.asarray(model.input_tracks())
-    x = np.asarray(model.input_offsets_m(), dtype=float)
-    ph = np.exp(-2j * np.pi * n[:, None] * x[None, :])  # (k, m)
-    if np.any(tracks != tracks[0]):
-        return np.stack([np.einsum("kom,km->ok", Y[:, :, tracks == t], ph[:, tracks == t])
-                         for t in range(int(tracks.max()) + 1)])
-    return np.einsum("kom,km->ok", Y, ph)
+    vehicle on several tracks, one FRF per track (the sum over that track's inputs,
+    :attr:`~roadvib.vehicle.frf.FRF.by_track`), ``(g, o, n)``."""
+    frf = FRF.from_model(model, n * speed, np.array([speed]), outputs)
+    if frf.n_tracks > 1:
+        return frf.by_track[:, :, 0, :]
+    return frf.values[:, 0, :]
 
 
 def _profile_tracks(model: VehicleModel, profile: Profile, track: int) -> tuple[list[int], str]:
