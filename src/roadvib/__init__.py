@@ -52,7 +52,7 @@ Every result object has a short ``repr``, ``to_dict()`` (JSON-ready) and ``to_fr
 
 from __future__ import annotations
 
-import importlib
+from types import ModuleType
 from typing import TYPE_CHECKING, Any
 
 from roadvib.errors import AnalysisError, InputFileError, ParameterError, RoadvibError
@@ -128,11 +128,107 @@ __all__ = [
 ]
 
 
+def _module(module: str) -> ModuleType:
+    """The module that defines a name of :data:`_LAZY`, by a plain import statement (the
+    import graph and type checkers see every one)."""
+    if module == "roadvib.analysis":
+        from roadvib import analysis
+
+        return analysis
+    if module == "roadvib.batch":
+        from roadvib import batch
+
+        return batch
+    if module == "roadvib.data":
+        from roadvib import data
+
+        return data
+    if module == "roadvib.decisions.condition":
+        from roadvib.decisions import condition
+
+        return condition
+    if module == "roadvib.decisions.grinding":
+        from roadvib.decisions import grinding
+
+        return grinding
+    if module == "roadvib.decisions.locate":
+        from roadvib.decisions import locate
+
+        return locate
+    if module == "roadvib.decisions.plan":
+        from roadvib.decisions import plan
+
+        return plan
+    if module == "roadvib.decisions.tuning":
+        from roadvib.decisions import tuning
+
+        return tuning
+    if module == "roadvib.decisions.tuning_problem":
+        from roadvib.decisions import tuning_problem
+
+        return tuning_problem
+    if module == "roadvib.io":
+        from roadvib import io
+
+        return io
+    if module == "roadvib.plot.paper_figures":
+        from roadvib.plot import paper_figures
+
+        return paper_figures
+    if module == "roadvib.profile":
+        from roadvib import profile
+
+        return profile
+    if module == "roadvib.profile.generate":
+        from roadvib.profile import generate
+
+        return generate
+    if module == "roadvib.profilometer.compare":
+        from roadvib.profilometer import compare
+
+        return compare
+    if module == "roadvib.response.comfort":
+        from roadvib.response import comfort
+
+        return comfort
+    if module == "roadvib.response.spectral":
+        from roadvib.response import spectral
+
+        return spectral
+    if module == "roadvib.response.timedomain":
+        from roadvib.response import timedomain
+
+        return timedomain
+    if module == "roadvib.road.localized":
+        from roadvib.road import localized
+
+        return localized
+    if module == "roadvib.road.profilograph":
+        from roadvib.road import profilograph
+
+        return profilograph
+    if module == "roadvib.road.ride_number":
+        from roadvib.road import ride_number
+
+        return ride_number
+    if module == "roadvib.road.roughness":
+        from roadvib.road import roughness
+
+        return roughness
+    if module == "roadvib.road.spectrum":
+        from roadvib.road import spectrum
+
+        return spectrum
+    from roadvib import vehicle
+
+    return vehicle
+
+
 def __getattr__(name: str) -> Any:
     module = _LAZY.get(name)
     if module is None:
         raise AttributeError(f"module 'roadvib' has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
+    value = getattr(_module(module), name)
     globals()[name] = value  # later look-ups skip __getattr__
     return value
 

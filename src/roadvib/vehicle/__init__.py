@@ -8,7 +8,7 @@ Load one with :func:`load_vehicle` (built-in name or TOML file).
 
 from __future__ import annotations
 
-import importlib
+from types import ModuleType
 from typing import TYPE_CHECKING, Any
 
 DEFAULT_VEHICLE = "barbosa2012"
@@ -47,11 +47,43 @@ if TYPE_CHECKING:
     from roadvib.vehicle.truck import ThreeAxleTruck, TwoAxleTruck, WalkingBeamTruck
 
 
+def _module(short: str) -> ModuleType:
+    """The submodule ``short`` of this package, by a plain import statement (the import
+    graph and type checkers see every one)."""
+    if short == "base":
+        from roadvib.vehicle import base
+
+        return base
+    if short == "full":
+        from roadvib.vehicle import full
+
+        return full
+    if short == "half":
+        from roadvib.vehicle import half
+
+        return half
+    if short == "library":
+        from roadvib.vehicle import library
+
+        return library
+    if short == "quarter":
+        from roadvib.vehicle import quarter
+
+        return quarter
+    if short == "seat":
+        from roadvib.vehicle import seat
+
+        return seat
+    from roadvib.vehicle import truck
+
+    return truck
+
+
 def __getattr__(name: str) -> Any:
     module = _LAZY.get(name)
     if module is None:
         raise AttributeError(f"module 'roadvib.vehicle' has no attribute {name!r}")
-    value = getattr(importlib.import_module(f"roadvib.vehicle.{module}"), name)
+    value = getattr(_module(module), name)
     globals()[name] = value
     return value
 
