@@ -37,6 +37,9 @@ from roadvib.vehicle.frf import FRF
 from roadvib.vocab import PlanStrategy
 
 if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+    from roadvib.decisions.repair import Repair
     from roadvib.road.ride_quality import RideQuality
 
 __all__ = ["DEFAULT_SPEED_M_S", "DEFAULT_SWEEP_M_S", "AnalysisResult", "analyze", "plan_road"]
@@ -225,7 +228,7 @@ class AnalysisResult:
         data["condition"] = _roughness.classify_iri(self.iri.mri_m_per_km)
         return pd.DataFrame(data)
 
-    def plot(self, kind: str = "profile", *, ax: Any = None) -> Any:
+    def plot(self, kind: str = "profile", *, ax: Axes | Sequence[Axes] | None = None) -> Any:
         """Draw one figure of the report and return its :class:`matplotlib.figure.Figure`.
 
         ``kind`` is one of ``profile``, ``psd``, ``modes``, ``frf``, ``response``,
@@ -406,7 +409,7 @@ def plan_road(
     target: str | _condition.PlanTarget | None = None,
     window_m: float = 50.0,
     band: tuple[float, float] = _road_input.DEFAULT_BAND,
-    candidates: Sequence[Any] | None = None,
+    candidates: Sequence[Repair] | None = None,
     cost_per_m: float | dict[str, float] = 1.0,
     traffic: float = 1.0,
     strategy: PlanStrategy = "greedy",

@@ -17,9 +17,13 @@ import re
 import time
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures.process import BrokenProcessPool
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from roadvib.errors import ParameterError, RoadvibError
+
+if TYPE_CHECKING:
+    from distributed import Client
+    from distributed.deploy.cluster import Cluster
 
 __all__ = ["SchedulerLostError", "connect_dask", "default_workers", "run_dask", "run_local", "run_tasks"]
 
@@ -157,7 +161,7 @@ _ADDRESS = re.compile(r"^(?:(?:tcp|tls|ws|wss|ucx|inproc)://)?(?:\[[0-9A-Fa-f:.]
                       r"(?::\d{1,5})?$")
 
 
-def connect_dask(address: Any, *, timeout_s: float = 10.0) -> Any:
+def connect_dask(address: str | Cluster, *, timeout_s: float = 10.0) -> Client:
     """A ``distributed.Client`` on ``address``, connected within ``timeout_s`` seconds.
 
     Parameters
@@ -195,7 +199,7 @@ def connect_dask(address: Any, *, timeout_s: float = 10.0) -> Any:
 
 
 def run_dask(
-    fn: Callable[..., R], items: Iterable[T], *, client: Any, args: tuple[Any, ...] = (),
+    fn: Callable[..., R], items: Iterable[T], *, client: Client, args: tuple[Any, ...] = (),
     in_flight: int | None = None, on_error: Callable[[T, BaseException], R] | None = None,
     lost_after_s: float = 10.0, poll_s: float = 0.5,
 ) -> Iterator[R]:
@@ -226,7 +230,7 @@ def run_dask(
         woken = threading.Event()
 
         def lost(why: str) -> SchedulerLostError:
-            return SchedulerLostError(f"lost the dask scheduler {client.scheduler.address}: "
+            return SchedulerLostError(f"lost the dask scheduler {getattr(client.scheduler, 'address', '?')}: "
                                       f"{why.strip().splitlines()[0] if why.strip() else why}")
 
         def submit(item: T) -> None:
@@ -278,7 +282,7 @@ def run_dask(
 
 def run_tasks(
     fn: Callable[..., R], items: Iterable[T], *, workers: int | None = None,
-    client: Any = None, args: tuple[Any, ...] = (),
+    client: Client | None = None, args: tuple[Any, ...] = (),
     on_error: Callable[[T, BaseException], R] | None = None, lost_after_s: float = 10.0,
 ) -> Iterator[R]:
     """Run on the dask cluster of ``client`` (:func:`connect_dask`) when given, else on a

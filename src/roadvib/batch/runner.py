@@ -9,7 +9,7 @@ from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from roadvib.batch.compute import FileResult, compute_file
 from roadvib.batch.config import BatchConfig
@@ -18,6 +18,9 @@ from roadvib.batch.inputs import FileTask, collect_inputs, input_identity
 from roadvib.batch.lock import OutdirLock
 from roadvib.batch.store import ResultStore, StoreWriteError
 from roadvib.results import concise_repr, records_frame
+
+if TYPE_CHECKING:
+    from distributed.deploy.cluster import Cluster
 
 __all__ = ["BatchReport", "run_batch"]
 
@@ -133,7 +136,7 @@ def run_batch(
     config: BatchConfig,
     *,
     workers: int | None = None,
-    scheduler: Any = None,
+    scheduler: str | Cluster | None = None,
     resume: bool = False,
     on_result: Callable[[FileResult | None, BatchReport], None] | None = None,
     force: bool = False,

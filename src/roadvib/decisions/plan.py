@@ -32,7 +32,7 @@ import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -44,6 +44,9 @@ from roadvib.results import concise_repr, records_frame
 from roadvib.road.input_spectrum import DEFAULT_BAND
 from roadvib.vehicle.base import VehicleModel, require_vehicle
 from roadvib.vocab import PlanStrategy
+
+if TYPE_CHECKING:
+    from roadvib.decisions.locate import LocateResult
 
 __all__ = [
     "PlanResult",
@@ -70,7 +73,7 @@ def candidate_repairs(
     locate_window_m: float = 50.0,
     locate_step_m: float | None = None,
     band: tuple[float, float] = DEFAULT_BAND,
-    located: Any = None,
+    located: LocateResult | None = None,
 ) -> list[Repair]:
     """Candidate repairs: for every section (given, found by :func:`roadvib.decisions.locate.locate`
     at ``speed_m_s`` against ``locate_threshold_m_s2`` with windows of ``locate_window_m``
@@ -285,7 +288,7 @@ def plan(
     max_exact_sections: int = 8,
     band: tuple[float, float] = DEFAULT_BAND,
     evaluator: ConditionEvaluator | None = None,
-    located: Any = None,
+    located: LocateResult | None = None,
 ) -> PlanResult:
     """Plan the repairs that reach ``target`` at the least cost (repaired length).
 

@@ -2,14 +2,18 @@
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 from roadvib.vocab import FigureLayout
 
-__all__ = ["axes_or_new"]
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+__all__ = ["axes_list", "axes_or_new"]
 
 
-def axes_or_new(ax: Any, *, figsize: tuple[float, float] | None = None, layout: FigureLayout | None = None,
+def axes_or_new(ax: Axes | Sequence[Axes] | None, *, figsize: tuple[float, float] | None = None, layout: FigureLayout | None = None,
                 rows: int = 1, pyplot: bool = True) -> Any:
     """``ax`` itself, or new axes on a new figure when ``ax`` is ``None``.
 
@@ -43,3 +47,12 @@ def axes_or_new(ax: Any, *, figsize: tuple[float, float] | None = None, layout: 
         fig = Figure(figsize=figsize, layout=layout)
     a = fig.subplots(rows, 1)
     return a if rows == 1 else list(a)
+
+
+def axes_list(ax: Axes | Sequence[Axes]) -> list[Axes]:
+    """Given axes as a flat list: a sequence or array of axes in order, one axes as a list of one."""
+    import numpy as np
+
+    if isinstance(ax, (Sequence, np.ndarray)):
+        return list(np.ravel(np.asarray(ax, dtype=object)))
+    return [ax]

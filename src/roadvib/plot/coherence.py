@@ -2,17 +2,20 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from roadvib.plot._common import axes_or_new
 from roadvib.road.coherence import TwoTrackSpectrum
 
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
 __all__ = ["plot_coherence"]
 
 
-def plot_coherence(spectrum: TwoTrackSpectrum, *, ax: Any = None, model: TwoTrackSpectrum | None = None,
+def plot_coherence(spectrum: TwoTrackSpectrum, *, ax: Axes | None = None, model: TwoTrackSpectrum | None = None,
                    label: str | None = None) -> Any:
     """Magnitude-squared coherence versus wavelength (log axis, long waves left).
 

@@ -5,16 +5,21 @@ matplotlib is imported inside the function; it takes ``ax=None`` and returns the
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from roadvib.plot._common import axes_or_new
 
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+    from roadvib.profilometer.compare import ProfileComparison
+
 __all__ = ["plot_comparison"]
 
 
-def plot_comparison(result: Any, *, ax: Any = None, max_points: int = 20000) -> Any:
+def plot_comparison(result: ProfileComparison, *, ax: Axes | None = None, max_points: int = 20000) -> Any:
     """IRI-filtered slope (mm/m) of every run along chainage, each shifted by its found
     offset onto the reference (or onto the first run without one), with the ratings in
     the title and legend.
@@ -38,7 +43,7 @@ def plot_comparison(result: Any, *, ax: Any = None, max_points: int = 20000) -> 
     has_ref = result.reference_name is not None
     for i in range(n):
         x, f = result.chainage_m[i], result.filtered[i]
-        if has_ref:
+        if result.accuracy_offsets_m is not None and result.accuracy_runs is not None:
             shift, label = result.accuracy_offsets_m[i], f"{result.names[i]} (ρ={result.accuracy_runs[i]:.3f})"
         else:
             shift = result.pair_offsets_m[0, i]

@@ -10,7 +10,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -18,6 +18,9 @@ from roadvib.decisions.plan import PlanResult
 from roadvib.decisions.tuning import DesignMap, ParetoPoint
 from roadvib.decisions.tuning_problem import TuningProblem
 from roadvib.plot._common import axes_or_new
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
 
 __all__ = ["plot_design_map", "plot_pareto", "plot_repair"]
 
@@ -33,7 +36,7 @@ def plot_design_map(
     *,
     optimum: Sequence[float] | np.ndarray | None = None,
     start: Sequence[float] | np.ndarray | None = None,
-    ax: Any = None,
+    ax: Axes | None = None,
     levels: int = 15,
 ) -> Any:
     """Filled contours of the criterion ``J`` (m/s²) over the two variables of ``dmap``,
@@ -89,7 +92,7 @@ def plot_pareto(
     *,
     start: tuple[float, float] | None = None,
     optimum: tuple[float, float] | None = None,
-    ax: Any = None,
+    ax: Axes | None = None,
 ) -> Any:
     """Pareto front: weighted RMS acceleration (m/s²) against RMS dynamic tyre load ratio.
 
@@ -111,7 +114,7 @@ def plot_pareto(
     return ax
 
 
-def plot_repair(result: PlanResult, *, ax: Any = None, threshold: float | None = None) -> Any:
+def plot_repair(result: PlanResult, *, ax: Sequence[Axes] | None = None, threshold: float | None = None) -> Any:
     """Before/after of a repair plan: profile (mm), PSD ``Gd(n)`` (m³) and per-segment
     ``a_w`` at the first design speed (m/s²), repaired sections shaded.
 

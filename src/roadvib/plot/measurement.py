@@ -6,7 +6,7 @@ returns the axes.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -14,6 +14,9 @@ from roadvib.plot._common import axes_or_new
 from roadvib.profile import Profile
 from roadvib.profilometer.measurement import ChordDevice
 from roadvib.profilometer.reconstruct import Reconstruction
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
 
 __all__ = ["plot_reconstruction", "plot_transfer"]
 
@@ -25,7 +28,7 @@ def plot_transfer(
     max_wavelength: float = 500.0,
     points: int = 4000,
     gain: bool = False,
-    ax: Any = None,
+    ax: Axes | None = None,
 ) -> Any:
     """``|H|`` (or the gain ``1/|H|`` with ``gain=True``) of ``device`` against wavelength (m,
     log axes), with its zeros marked.
@@ -49,7 +52,7 @@ def plot_transfer(
 
 
 def plot_reconstruction(
-    rec: Reconstruction, true: Profile | None = None, *, track: int | str = 0, ax: Any = None
+    rec: Reconstruction, true: Profile | None = None, *, track: int | str = 0, ax: Axes | None = None
 ) -> Any:
     """Reconstructed elevation (mm) against chainage, with the true profile if given and
     the unreliable end zones shaded.

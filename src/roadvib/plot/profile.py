@@ -5,19 +5,24 @@ matplotlib is imported inside the functions; each takes ``ax=None`` and returns 
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from roadvib.plot._common import axes_or_new
 from roadvib.profile import Profile
 
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+    from roadvib.road.roughness import IRISegments
+
 __all__ = ["band_passed", "plot_profile", "plot_profile_band"]
 
 CLASS_COLOURS = {"good": "#2e7d32", "fair": "#c77700", "poor": "#b3261e"}
 
 
-def plot_profile(profile: Profile, iri: Any = None, *, ax: Any = None) -> Any:
+def plot_profile(profile: Profile, iri: IRISegments | None = None, *, ax: Axes | None = None) -> Any:
     """Elevation (mm, least-squares line — offset and grade — removed) of every track
     along chainage; with ``iri`` (an
     :class:`~roadvib.road.roughness.IRISegments`), the mean segment IRI as steps on a second
@@ -83,7 +88,7 @@ def band_passed(profile: Profile, band_m: tuple[float, float] = (10.0, 100.0)) -
 
 
 def plot_profile_band(profile: Profile, band_m: tuple[float, float] = (10.0, 100.0), *,
-                      ax: Any = None) -> Any:
+                      ax: Axes | None = None) -> Any:
     """Elevation (mm) of the waves between ``band_m`` (m) along chainage: the view of the
     paper's Figure 15, where an undulation hidden under longer waves shows."""
     ax = axes_or_new(ax, figsize=(9, 2.6), layout="constrained")

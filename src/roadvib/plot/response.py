@@ -6,11 +6,18 @@ Every function takes ``ax=None`` (a new figure when None) and returns the axes.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from roadvib.plot._common import axes_or_new
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+    from roadvib.decisions.locate import LocateResult
+    from roadvib.response.spectral import Response
+    from roadvib.vehicle.base import Mode
 
 __all__ = ["COMFORT_BAND_HZ", "ROUNDOFF", "plot_locate", "plot_response_psd", "plot_rms_vs_speed",
            "quantity_label"]
@@ -44,8 +51,8 @@ def quantity_label(output: str, unit: str, *, psd: bool = False) -> str:
     return f"{name} ({u})" if u and u != "1" else f"{name} (-)"
 
 
-def plot_response_psd(resp: Any, outputs: Sequence[str] = ("heave_acceleration",),
-                      *, speed_index: int = 0, ax: Any = None, modes: Sequence[Any] = (),
+def plot_response_psd(resp: Response, outputs: Sequence[str] = ("heave_acceleration",),
+                      *, speed_index: int = 0, ax: Axes | None = None, modes: Sequence[Mode] = (),
                       f_range: tuple[float, float] | None = COMFORT_BAND_HZ) -> Any:
     """Response PSD against frequency (log-log) at one speed, like the paper's Figure 23.
 
@@ -79,8 +86,10 @@ def plot_response_psd(resp: Any, outputs: Sequence[str] = ("heave_acceleration",
     if f_range is not None:
         sel &= (resp.frequency_hz >= f_range[0]) & (resp.frequency_hz <= f_range[1])
     f = resp.frequency_hz[sel]
+    if resp.psd is None:
+        raise ParameterError("resp", "the response was computed without its PSD (keep_psd=False)")
     for o in outputs:
-        g = np.array(resp.psd[resp.index(o), speed_index, sel], dtype=float)
+        g = np.asarray(resp.psd[resp.index(o), speed_index, sel], dtype=float).copy()
         g[g <= ROUNDOFF * (g.max() if g.size else 0.0)] = np.nan
         ax.loglog(f, g, label=o.replace("_", " "))
     lo, hi = (f[0], f[-1]) if f.size else (0.0, np.inf)
@@ -98,7 +107,7 @@ def plot_response_psd(resp: Any, outputs: Sequence[str] = ("heave_acceleration",
     return ax
 
 
-def plot_rms_vs_speed(resp: Any, outputs: Sequence[str] = ("heave_acceleration",), *, ax: Any = None) -> Any:
+def plot_rms_vs_speed(resp: Response, outputs: Sequence[str] = ("heave_acceleration",), *, ax: Axes | None = None) -> Any:
     """Band-limited RMS against speed (km/h) from a speed sweep.
 
     One unit per axis: outputs in a second unit go on a second y axis (``ax.twinx()``),
@@ -130,7 +139,7 @@ def plot_rms_vs_speed(resp: Any, outputs: Sequence[str] = ("heave_acceleration",
     return ax
 
 
-def plot_locate(result: Any, *, ax: Any = None) -> Any:
+def plot_locate(result: LocateResult, *, ax: Axes | None = None) -> Any:
     """Window score along the road with the flagged sections shaded (a locate strip)."""
     ax = axes_or_new(ax, figsize=(7, 4), layout="constrained")
     x = np.asarray(result.window_start_m) + result.window_m / 2

@@ -11,13 +11,15 @@ from typing import TYPE_CHECKING, Any
 from roadvib.plot._common import axes_or_new
 
 if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
     from roadvib.road.localized import LocalizedRoughness
     from roadvib.road.straightedge import StraightedgeResult
 
 __all__ = ["plot_localized", "plot_straightedge"]
 
 
-def plot_localized(result: LocalizedRoughness, *, ax: Any = None) -> Any:
+def plot_localized(result: LocalizedRoughness, *, ax: Axes | None = None) -> Any:
     """Continuous IRI (m/km) along chainage (m), the threshold and the events shaded.
 
     Parameters
@@ -46,7 +48,7 @@ def plot_localized(result: LocalizedRoughness, *, ax: Any = None) -> Any:
     return ax.figure
 
 
-def plot_straightedge(result: StraightedgeResult, *, ax: Any = None) -> Any:
+def plot_straightedge(result: StraightedgeResult, *, ax: Axes | None = None) -> Any:
     """Straightedge deviation (mm) along chainage (m) with the ± threshold.
 
     Returns

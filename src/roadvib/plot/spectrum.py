@@ -4,7 +4,7 @@ and returns the axes)."""
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -12,13 +12,16 @@ from roadvib.plot._common import axes_or_new
 from roadvib.road.spectrum import ISO8608Fit, Peak, SpatialSpectrum
 from roadvib.standards import iso_8608
 
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
 __all__ = ["plot_psd"]
 
 
 def plot_psd(
     spectrum: SpatialSpectrum,
     *,
-    ax: Any = None,
+    ax: Axes | None = None,
     fits: Mapping[str, ISO8608Fit] | None = None,
     peaks: Mapping[str, Sequence[Peak]] | None = None,
     classes: bool = True,

@@ -6,19 +6,22 @@ matplotlib is imported inside the functions; each takes ``ax=None`` and returns 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from roadvib.plot._common import axes_or_new
+from roadvib.plot._common import axes_list, axes_or_new
 from roadvib.vehicle.base import Mode, VehicleModel
 from roadvib.vehicle.frf import FRF
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
 
 __all__ = ["plot_critical_speeds", "plot_frf", "plot_mode_shapes"]
 
 
 def plot_frf(frf: FRF, *, outputs: Sequence[str] | None = None, speed_index: int | None = None,
-             wheelbase_m: float | None = None, ax: Any = None) -> Any:
+             wheelbase_m: float | None = None, ax: Axes | None = None) -> Any:
     """|FRF| versus frequency (log-log), one line per output and speed.
 
     Parameters
@@ -65,7 +68,7 @@ def _pretty_unit(unit: str) -> str:
     return f"{m.group(1)}/m" if m else unit
 
 
-def plot_mode_shapes(vehicle: VehicleModel, modes: Sequence[Mode] | None = None, *, ax: Any = None) -> Any:
+def plot_mode_shapes(vehicle: VehicleModel, modes: Sequence[Mode] | None = None, *, ax: Axes | Sequence[Axes] | None = None) -> Any:
     """A small side-view drawing of a half car in each mode (real part of the shape).
 
     The body is drawn as a bar between the axles, the wheels as dots, in the undeformed
@@ -75,11 +78,12 @@ def plot_mode_shapes(vehicle: VehicleModel, modes: Sequence[Mode] | None = None,
     import matplotlib.pyplot as plt
 
     modes = list(modes if modes is not None else vehicle.modes())
+    axs: Sequence[Axes]
     if ax is None:
-        _, axs = plt.subplots(1, len(modes), figsize=(2.6 * len(modes), 2.4), squeeze=False)
-        axs = axs[0]
+        _, grid = plt.subplots(1, len(modes), figsize=(2.6 * len(modes), 2.4), squeeze=False)
+        axs = list(grid[0])
     else:
-        axs = np.atleast_1d(ax)
+        axs = axes_list(ax)
     is_half = tuple(vehicle.dof_names) == ("z1", "z2", "z3", "theta")
     for a, m in zip(axs, modes, strict=False):
         s = m.shape.real
@@ -112,7 +116,7 @@ def plot_mode_shapes(vehicle: VehicleModel, modes: Sequence[Mode] | None = None,
 def plot_critical_speeds(vehicle: VehicleModel, design_speed_m_s: float | None = None, *,
                          speed_range_m_s: tuple[float, float] = (20 / 3.6, 140 / 3.6),
                          f_range_hz: tuple[float, float] = (0.5, 20.0), max_order: int = 10,
-                         ax: Any = None) -> Any:
+                         ax: Axes | None = None) -> Any:
     """Critical speeds as a figure: frequency of the wheelbase-filter maxima against speed.
 
     Bounce-filter maxima ``f = k V/L`` (solid) and pitch-filter maxima ``f = (k + ½) V/L``

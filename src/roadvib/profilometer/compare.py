@@ -40,7 +40,7 @@ from __future__ import annotations
 import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import scipy.signal
@@ -48,6 +48,9 @@ import scipy.signal
 from roadvib.errors import AnalysisError, ParameterError
 from roadvib.profile import Profile
 from roadvib.results import records_frame, table_frame
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
 
 __all__ = [
     "R56_ACCURACY_MIN",
@@ -323,7 +326,7 @@ class ProfileComparison:
         """One row per run (pandas DataFrame)."""
         return records_frame(self.to_dict()["runs"])
 
-    def plot(self, ax: Any = None) -> Any:
+    def plot(self, ax: Axes | None = None) -> Any:
         """Figure of the aligned IRI-filtered runs (:func:`roadvib.plot.compare.plot_comparison`)."""
         from roadvib.plot.compare import plot_comparison
 

@@ -5,15 +5,21 @@ Layer: reporting (imports plotting lazily; computes nothing new).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from roadvib.errors import ParameterError
+from roadvib.plot._common import axes_list
 from roadvib.report.html import Figure, ReportContent, Section, Table, _header
 from roadvib.standards.iso_2631_1 import comfort_class
 
 if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
     from roadvib.analysis import AnalysisResult
+    from roadvib.decisions.condition import PlanTarget
 
 __all__ = ["KINDS", "build", "plot"]
 
@@ -78,7 +84,17 @@ def _response_outputs(result: AnalysisResult) -> list[str]:
     return [o for o in RESPONSE_PLOT_OUTPUTS if o in result.response.outputs]
 
 
-def plot(result: AnalysisResult, kind: str, *, ax: Any = None) -> Any:
+def _one(ax: Axes | Sequence[Axes] | None, kind: str) -> Axes | None:
+    """The one axes a figure of ``kind`` draws into (``None``: a new figure)."""
+    if ax is None:
+        return None
+    axs = axes_list(ax)
+    if len(axs) != 1:
+        raise ParameterError("ax", f"the {kind!r} figure draws into one axes, got {len(axs)}")
+    return axs[0]
+
+
+def plot(result: AnalysisResult, kind: str, *, ax: Axes | Sequence[Axes] | None = None) -> Any:
     """Draw one of :data:`KINDS` for ``result`` on ``ax`` (created when None)."""
     from roadvib.plot import profile as plot_profile
     from roadvib.plot import response as plot_response
@@ -86,36 +102,36 @@ def plot(result: AnalysisResult, kind: str, *, ax: Any = None) -> Any:
     from roadvib.plot import vehicle as plot_vehicle
 
     if kind == "profile":
-        return plot_profile.plot_profile(result.profile, result.iri, ax=ax)
+        return plot_profile.plot_profile(result.profile, result.iri, ax=_one(ax, kind))
     if kind == "psd":
-        return plot_spectrum.plot_psd(result.spectrum, fits=result.iso8608, peaks=result.peaks, ax=ax)
+        return plot_spectrum.plot_psd(result.spectrum, fits=result.iso8608, peaks=result.peaks, ax=_one(ax, kind))
     if kind == "modes":
         return plot_vehicle.plot_mode_shapes(result.vehicle, result.modes, ax=ax)
     if kind == "frf":
         frf = result.frf["inertance"]
-        axs = ax if ax is not None else [None] * len(frf.outputs)
+        axs: Sequence[Axes | None] = [None] * len(frf.outputs) if ax is None else axes_list(ax)
         out = []
         for a, name in zip(axs, frf.outputs, strict=False):
             out.append(plot_vehicle.plot_frf(frf, outputs=[name], ax=a))
         return out
     if kind == "response":
         outs = _response_outputs(result)
-        axs = ax if ax is not None else [None] * len(outs)
+        axs = [None] * len(outs) if ax is None else axes_list(ax)
         return [plot_response.plot_response_psd(result.response, [o], ax=a, modes=result.modes)
                 for a, o in zip(axs, outs, strict=False)]
     if kind == "speed":
         outs = [o for o in ("heave_acceleration", "pitch_acceleration") if o in result.sweep.outputs]
-        return plot_response.plot_rms_vs_speed(result.sweep, outs, ax=ax)
+        return plot_response.plot_rms_vs_speed(result.sweep, outs, ax=_one(ax, kind))
     if kind == "critical":
         v = result.sweep.speeds_m_s
         return plot_vehicle.plot_critical_speeds(result.vehicle, result.speed_m_s,
-                                                 speed_range_m_s=(float(v.min()), float(v.max())), ax=ax)
+                                                 speed_range_m_s=(float(v.min()), float(v.max())), ax=_one(ax, kind))
     if kind == "locate":
-        return plot_response.plot_locate(result.locate, ax=ax)
+        return plot_response.plot_locate(result.locate, ax=_one(ax, kind))
     if kind == "plan":
         from roadvib.plot import decisions as plot_decisions
 
-        return plot_decisions.plot_repair(result.plan, ax=ax)
+        return plot_decisions.plot_repair(result.plan, ax=None if ax is None else axes_list(ax))
     raise ValueError(f"unknown plot kind {kind!r}; choose from {', '.join(KINDS)}")
 
 
@@ -124,7 +140,7 @@ def _unit(u: str) -> str:
     return u.replace("^2", "²").replace("s2", "s²") if u.endswith(("^2", "s2")) else u
 
 
-def target_text(tgt: Any) -> str:
+def target_text(tgt: PlanTarget) -> str:
     """A criterion in words with symbols, e.g. ``a_v ≤ 0.315 m/s²`` or ``a_v ≤ 0.315 m/s² and
     IRI ≤ 2.7 m/km per segment``."""
     text = {"av": f"a_v ≤ {tgt.value:g} m/s²", "aw": f"a_w ≤ {tgt.value:g} m/s²",

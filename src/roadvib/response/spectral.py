@@ -43,7 +43,7 @@ from __future__ import annotations
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -63,6 +63,9 @@ from roadvib.road.input_spectrum import (
 )
 from roadvib.vehicle.base import VehicleModel, require_vehicle
 from roadvib.vehicle.frf import FRF
+
+if TYPE_CHECKING:
+    from numpy.typing import ArrayLike
 
 __all__ = [
     "DEFAULT_POINTS_PER_DECADE",
@@ -420,8 +423,8 @@ class ModelValidityWarning(RuntimeWarning):
     off: :data:`TYRE_LIFT_OFF_RMS`); the CLI prints it as one ``roadvib: warning:`` line."""
 
 
-def warn_if_wheel_lifts_off(outputs: Sequence[str], rms: Any, *,
-                            speeds_m_s: Any = None, stacklevel: int = 3) -> None:
+def warn_if_wheel_lifts_off(outputs: Sequence[str], rms: ArrayLike, *,
+                            speeds_m_s: ArrayLike | None = None, stacklevel: int = 3) -> None:
     """Warn (:class:`ModelValidityWarning`, one message) when the RMS of a dynamic tyre
     load ratio (``*tyre_load_ratio`` outputs, dimensionless) exceeds
     :data:`TYRE_LIFT_OFF_RMS`.
@@ -438,10 +441,11 @@ def warn_if_wheel_lifts_off(outputs: Sequence[str], rms: Any, *,
         As :func:`warnings.warn`.
     """
     over = []
+    table = np.asarray(rms, dtype=float)
     for i, o in enumerate(outputs):
         if not o.endswith("tyre_load_ratio"):
             continue
-        vals = np.atleast_1d(np.asarray(rms[i], dtype=float))
+        vals = np.atleast_1d(table[i])
         k = int(np.nanargmax(vals)) if np.isfinite(vals).any() else -1
         if k >= 0 and vals[k] > TYRE_LIFT_OFF_RMS:
             at = ("" if speeds_m_s is None or vals.size < 2

@@ -21,7 +21,7 @@ References
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Final
+from typing import TYPE_CHECKING, Any, Final
 
 import numpy as np
 
@@ -30,6 +30,9 @@ from roadvib.profile import Profile
 from roadvib.results import concise_repr, records_frame
 from roadvib.road._ride_kernels import runs_outside
 from roadvib.road.roughness import continuous_iri_array
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
 
 __all__ = [
     "LONG_BASE_M",
@@ -128,7 +131,7 @@ class LocalizedRoughness:
         cols = ["start_m", "end_m", "length_m", "peak_m", "peak_m_per_km"]
         return records_frame([e.to_dict() for e in self.events]).reindex(columns=cols)
 
-    def plot(self, ax: Any = None) -> Any:
+    def plot(self, ax: Axes | None = None) -> Any:
         """Figure of the continuous IRI along chainage (:func:`roadvib.plot.ride.plot_localized`)."""
         from roadvib.plot.ride import plot_localized
 

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Final
+from typing import TYPE_CHECKING, Any, Final
 
 import numpy as np
 
@@ -36,6 +36,9 @@ from roadvib.profile import Profile
 from roadvib.results import concise_repr, records_frame
 from roadvib.road._ride_kernels import runs_outside
 from roadvib.road.roughness import require_finite, track_elevations
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
 
 __all__ = [
     "STRAIGHTEDGE_LENGTH_M",
@@ -163,7 +166,7 @@ class StraightedgeResult:
         cols = ["start_m", "end_m", "peak_m", "deviation_m", "deviation_mm"]
         return records_frame([d.to_dict() for d in self.deviations]).reindex(columns=cols)
 
-    def plot(self, ax: Any = None) -> Any:
+    def plot(self, ax: Axes | None = None) -> Any:
         """Figure of the deviation along chainage (:func:`roadvib.plot.ride.plot_straightedge`)."""
         from roadvib.plot.ride import plot_straightedge
 

@@ -17,7 +17,7 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
@@ -25,6 +25,9 @@ from roadvib.errors import ParameterError
 from roadvib.limits import check_allocation
 from roadvib.results import concise_repr, records_frame
 from roadvib.vehicle.frf import FRF, FRFKind
+
+if TYPE_CHECKING:
+    from pydantic import BaseModel
 
 __all__ = ["DERIVATIVE_SUFFIXES", "Mode", "OutputSpec", "SystemMatrices", "VehicleModel", "require_vehicle"]
 
@@ -144,7 +147,7 @@ class VehicleModel(ABC):
     dof_names: ClassVar[tuple[str, ...]]
     input_names: ClassVar[tuple[str, ...]]
 
-    def __init__(self, params: Any, *, name: str = "", description: str = "") -> None:
+    def __init__(self, params: BaseModel, *, name: str = "", description: str = "") -> None:
         self._params = params
         self._name = name or self.model_type
         self._description = description

@@ -132,7 +132,7 @@ class SeatedVehicle(VehicleModel):
     params_type: ClassVar[type[BaseModel]] = SeatParams
     _params: SeatParams
 
-    def __init__(self, params: Any, *, name: str = "", description: str = "",
+    def __init__(self, params: SeatParams, *, name: str = "", description: str = "",
                  host: VehicleModel | None = None) -> None:
         from roadvib.vehicle.library import load_vehicle
 
