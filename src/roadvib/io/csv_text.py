@@ -12,7 +12,10 @@ from __future__ import annotations
 import csv
 import io
 from collections.abc import Iterable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from pandas import DataFrame
 
 __all__ = ["FORMULA_PREFIXES", "csv_text", "frame_csv_text", "safe_cell"]
 
@@ -48,7 +51,7 @@ def csv_text(header: Sequence[str] | None, rows: Iterable[Sequence[Any]]) -> str
     return buf.getvalue()
 
 
-def frame_csv_text(frame: Any) -> str:
+def frame_csv_text(frame: DataFrame) -> str:
     """CSV text of a pandas DataFrame (``index=False``), text cells and column names
     neutralised."""
     out = frame.copy()

@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 from roadvib.errors import ParameterError
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["figure_format", "save_figure", "supported_figure_formats"]
 
@@ -33,7 +36,7 @@ def figure_format(path: str | Path, *, parameter: str = "--plot") -> str:
     return kind
 
 
-def save_figure(fig: Any, path: str | Path, *, dpi: int = 120, parameter: str = "--plot") -> Path:
+def save_figure(fig: Figure, path: str | Path, *, dpi: int = 120, parameter: str = "--plot") -> Path:
     """Write a matplotlib figure atomically; the format follows the suffix (:func:`figure_format`)."""
     from roadvib.io.atomic import write_atomic
 
