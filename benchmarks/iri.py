@@ -65,6 +65,42 @@ def chain_probe(st, pr, n):  # pragma: no cover - compiled
     return z0 + z2
 
 
+@njit(cache=True, fastmath={"contract"})
+def lanes_probe(st, pr, n):  # pragma: no cover - compiled
+    """Four independent lanes of the recursion with the rectified-slope sum (the arithmetic
+    of the 4-lane kernel step for step: 16 multiply-adds, 4 input terms, 2 subtractions,
+    an abs and an add per lane), constant input, no memory traffic: the arithmetic
+    throughput of the kernel's step."""
+    a0 = b0 = c0 = d0 = 0.0
+    a1 = b1 = c1 = d1 = 1e-6
+    a2 = b2 = c2 = d2 = 2e-6
+    a3 = b3 = c3 = d3 = 3e-6
+    r0 = r1 = r2 = r3 = 0.0
+    s = 1e-3
+    for _ in range(n // 4):
+        a0, b0, c0, d0 = (st[0, 0] * a0 + st[0, 1] * b0 + st[0, 2] * c0 + st[0, 3] * d0 + pr[0] * s,
+                          st[1, 0] * a0 + st[1, 1] * b0 + st[1, 2] * c0 + st[1, 3] * d0 + pr[1] * s,
+                          st[2, 0] * a0 + st[2, 1] * b0 + st[2, 2] * c0 + st[2, 3] * d0 + pr[2] * s,
+                          st[3, 0] * a0 + st[3, 1] * b0 + st[3, 2] * c0 + st[3, 3] * d0 + pr[3] * s)
+        a1, b1, c1, d1 = (st[0, 0] * a1 + st[0, 1] * b1 + st[0, 2] * c1 + st[0, 3] * d1 + pr[0] * s,
+                          st[1, 0] * a1 + st[1, 1] * b1 + st[1, 2] * c1 + st[1, 3] * d1 + pr[1] * s,
+                          st[2, 0] * a1 + st[2, 1] * b1 + st[2, 2] * c1 + st[2, 3] * d1 + pr[2] * s,
+                          st[3, 0] * a1 + st[3, 1] * b1 + st[3, 2] * c1 + st[3, 3] * d1 + pr[3] * s)
+        a2, b2, c2, d2 = (st[0, 0] * a2 + st[0, 1] * b2 + st[0, 2] * c2 + st[0, 3] * d2 + pr[0] * s,
+                          st[1, 0] * a2 + st[1, 1] * b2 + st[1, 2] * c2 + st[1, 3] * d2 + pr[1] * s,
+                          st[2, 0] * a2 + st[2, 1] * b2 + st[2, 2] * c2 + st[2, 3] * d2 + pr[2] * s,
+                          st[3, 0] * a2 + st[3, 1] * b2 + st[3, 2] * c2 + st[3, 3] * d2 + pr[3] * s)
+        a3, b3, c3, d3 = (st[0, 0] * a3 + st[0, 1] * b3 + st[0, 2] * c3 + st[0, 3] * d3 + pr[0] * s,
+                          st[1, 0] * a3 + st[1, 1] * b3 + st[1, 2] * c3 + st[1, 3] * d3 + pr[1] * s,
+                          st[2, 0] * a3 + st[2, 1] * b3 + st[2, 2] * c3 + st[2, 3] * d3 + pr[2] * s,
+                          st[3, 0] * a3 + st[3, 1] * b3 + st[3, 2] * c3 + st[3, 3] * d3 + pr[3] * s)
+        r0 += abs(a0 - c0)
+        r1 += abs(a1 - c1)
+        r2 += abs(a2 - c2)
+        r3 += abs(a3 - c3)
+    return r0 + r1 + r2 + r3
+
+
 def lfilter_baseline(y: np.ndarray, dx: float, seg_len: float) -> np.ndarray:
     """The same exact discrete filter applied with scipy.signal.lfilter (+ numpy)."""
     st, pr = e1926.state_transition(dx)
@@ -114,6 +150,8 @@ def main(n: int = 10_000_000) -> None:
     _, t_read, _ = best_of(lambda: y.sum(), repeats=5)
     chain_probe(st, pr, 10)
     _, t_chain, _ = best_of(lambda: chain_probe(st, pr, n), repeats=3)
+    lanes_probe(st, pr, 16)
+    _, t_lanes, _ = best_of(lambda: lanes_probe(st, pr, n), repeats=3)
 
     def rel(a: np.ndarray) -> float:
         return float(np.max(np.abs(a - seg_pl) / np.abs(seg_pl)))
@@ -133,13 +171,18 @@ def main(n: int = 10_000_000) -> None:
         print(f"  bound: {per:.2f} ns per sample against {t_read / n * 1e9:.2f} ns to read it; the 4-state"
               f" recursion alone (one lane, no memory) takes {t_chain / n * 1e9:.2f} ns per step,"
               f" {t_chain / n / 4 * 1e9:.2f} ns per sample if 4 lanes overlap perfectly:")
-        print("  the kernel is bound by the filter's arithmetic and dependency chain, not by reading")
+        print(f"  the same arithmetic in 4 lanes without any memory traffic takes {t_lanes / n * 1e9:.2f} ns per"
+              f" sample ({t_lanes / t_rv:.0%} of the kernel's time): the kernel is bound by the"
+              " throughput of its scalar floating-point arithmetic (about 22 operations a sample),"
+              " not by reading and not by the dependency chain")
     print(f"speed-up vs lfilter    : {t_lf / t_rv:6.2f}x   (target >= 2x)")
     print(f"speed-up vs plain      : {t_pl / t_rv:6.2f}x")
     print(f"max per-segment rel. difference to plain recursion: roadvib {rel(seg):.2e}, "
           f"1 lane {rel(res1[0]):.2e}, lfilter {rel(seg_lf):.2e}   (target <= 1e-12)")  # type: ignore[index]
-    ok = n / t_rv >= 100e6 and t_lf / t_rv >= 2.0 and rel(seg) <= 1e-12
-    print("targets met" if ok else "TARGETS NOT MET")
+    rate = n / t_rv
+    print(f"issue-17 target >= 350 M samples/s: {rate / 1e6:.0f} M/s -> {'OK' if rate >= 350e6 else 'MISSED'};"
+          f" exactness (<= 1e-12) and >= 2x lfilter -> "
+          f"{'OK' if t_lf / t_rv >= 2.0 and rel(seg) <= 1e-12 else 'MISSED'}")
 
 
 if __name__ == "__main__":
