@@ -47,7 +47,7 @@ from roadvib.errors import AnalysisError, ParameterError
 from roadvib.profile import Profile
 from roadvib.results import concise_repr, records_frame, table_frame
 from roadvib.road._ride_kernels import chord_rise_runs, scallop_sums, smoothed_trace
-from roadvib.road.roughness import require_finite, track_elevations
+from roadvib.road.roughness import chord_track
 
 __all__ = [
     "BLANKING_BANDS_M",
@@ -110,16 +110,11 @@ def profilograph_trace(
 def _trace(elevation: np.ndarray | Sequence[float], dx: float, length: float,
            smoothing: float) -> tuple[int, np.ndarray]:
     """Index of the sample under the first trace value, and the trace (m)."""
-    y = track_elevations(elevation, dx)
-    if not np.isfinite(length) or length <= 0:
-        raise ParameterError("length", f"must be > 0 m, got {length!r}")
-    h = max(1, round(0.5 * length / dx))
-    if y.size < 2 * h + 2:
-        raise AnalysisError(
-            f"the {length:g} m profilograph needs a profile of at least {2 * h + 2} samples "
-            f"at dx = {dx:g} m, got {y.size}"
-        )
-    require_finite(y)
+    y, h = chord_track(
+        elevation, dx, length, extra=2, bad_length="must be > 0 m, got {length!r}",
+        too_short="the {length:g} m profilograph needs a profile of at least {need} samples "
+        "at dx = {dx:g} m, got {n}",
+    )
     w = 2 * round(0.5 * smoothing / dx) + 1 if smoothing > 0 else 1  # odd: centred
     if y.size - 2 * h - w + 1 < 1:
         raise AnalysisError(f"the profile is shorter than the profilograph and its {smoothing:g} m smoothing")

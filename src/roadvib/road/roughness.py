@@ -103,6 +103,29 @@ def require_finite(y: np.ndarray) -> None:
         raise ParameterError("elevation", f"sample {i} is not finite ({y[i]!r}); fill gaps first")
 
 
+def chord_track(elevation: np.ndarray | Sequence[float], dx: float, length: float, *, extra: int,
+                bad_length: str, too_short: str) -> tuple[np.ndarray, int]:
+    """Elevations of one track (m) and the half chord ``h = max(1, round(length / 2 dx))``
+    (samples) of an index that compares each sample with a chord ``length`` m long
+    (profilograph, straightedge).
+
+    Checks as :func:`track_elevations`, then ``length`` (m, finite and > 0, else
+    :class:`~roadvib.errors.ParameterError` ``"length"`` with ``bad_length``), then that
+    the track has at least ``2 h + extra`` samples (else
+    :class:`~roadvib.errors.AnalysisError` with ``too_short``), then
+    :func:`require_finite`. The messages are :meth:`str.format` templates with the
+    fields ``length``, ``need`` (samples), ``dx`` and ``n`` (samples of the track).
+    """
+    y = track_elevations(elevation, dx)
+    if not np.isfinite(length) or length <= 0:
+        raise ParameterError("length", bad_length.format(length=length))
+    h = max(1, round(0.5 * length / dx))
+    if y.size < 2 * h + extra:
+        raise AnalysisError(too_short.format(length=length, need=2 * h + extra, dx=dx, n=y.size))
+    require_finite(y)
+    return y, h
+
+
 def _check(elevation: np.ndarray | Sequence[float], dx: float) -> tuple[np.ndarray, int]:
     y = track_elevations(elevation, dx)
     k = e1926.moving_average_samples(dx)

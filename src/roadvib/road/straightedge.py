@@ -31,11 +31,11 @@ from typing import Any, Final
 
 import numpy as np
 
-from roadvib.errors import AnalysisError, ParameterError
+from roadvib.errors import ParameterError
 from roadvib.profile import Profile
 from roadvib.results import concise_repr, records_frame
 from roadvib.road._ride_kernels import runs_outside
-from roadvib.road.roughness import require_finite, track_elevations
+from roadvib.road.roughness import chord_track
 
 __all__ = [
     "STRAIGHTEDGE_LENGTH_M",
@@ -73,16 +73,11 @@ def straightedge_deviation(
     deviation_m : numpy.ndarray
         Deviation, m (positive = pavement below the straightedge).
     """
-    y = track_elevations(elevation, dx)
-    if not np.isfinite(length) or length <= 0:
-        raise ParameterError("length", f"straightedge length must be > 0 m, got {length!r}")
-    h = max(1, round(0.5 * length / dx))
-    if y.size < 2 * h + 1:
-        raise AnalysisError(
-            f"a {length:g} m straightedge needs at least {2 * h + 1} samples at dx = {dx:g} m, "
-            f"got {y.size}"
-        )
-    require_finite(y)
+    y, h = chord_track(
+        elevation, dx, length, extra=1, bad_length="straightedge length must be > 0 m, got {length!r}",
+        too_short="a {length:g} m straightedge needs at least {need} samples at dx = {dx:g} m, "
+        "got {n}",
+    )
     dev = 0.5 * (y[: -2 * h] + y[2 * h :]) - y[h:-h]
     return (np.arange(dev.size) + h) * dx, dev
 
