@@ -117,6 +117,17 @@ def build_profile(
                    on_gaps=on_gaps)
 
 
+def first_not_increasing(x: np.ndarray, step: np.ndarray) -> tuple[int, str] | None:
+    """Index of the first distance ``x`` (m) that does not exceed the one before and the
+    problem's text, or None when ``step = numpy.diff(x)`` is positive throughout."""
+    bad = np.flatnonzero(step <= 0)
+    if not bad.size:
+        return None
+    i = int(bad[0]) + 1
+    kind = "duplicate distance" if step[i - 1] == 0 else "distance goes backwards"
+    return i, f"{kind}: {x[i]:.10g} m follows {x[i - 1]:.10g} m (distances must increase)"
+
+
 def check_distances(x: np.ndarray, *, path: str | Path | None,
                     line_of_row: Callable[[int], int | None] | None = None) -> bool:
     """Check that distances are finite and strictly increasing (else InputFileError naming
@@ -131,14 +142,9 @@ def check_distances(x: np.ndarray, *, path: str | Path | None,
         i = int(bad_x[0])
         raise InputFileError(path, "distance is missing or not a number", line=_line(i))
     step = np.diff(x)
-    bad = np.flatnonzero(step <= 0)
-    if bad.size:
-        i = int(bad[0]) + 1
-        kind = "duplicate distance" if step[i - 1] == 0 else "distance goes backwards"
-        raise InputFileError(
-            path, f"{kind}: {x[i]:.10g} m follows {x[i - 1]:.10g} m (distances must increase)",
-            line=_line(i),
-        )
+    back = first_not_increasing(x, step)
+    if back is not None:
+        raise InputFileError(path, back[1], line=_line(back[0]))
     mean = (x[-1] - x[0]) / (x.size - 1)
     # computed in place: no further temporaries the size of the file
     step -= mean

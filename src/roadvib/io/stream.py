@@ -56,6 +56,7 @@ from typing import Any
 import numpy as np
 
 from roadvib.errors import InputFileError, ParameterError
+from roadvib.io._common import first_not_increasing
 from roadvib.profile import Profile
 from roadvib.profile.quality import Gap, _describe, _runs
 from roadvib.road.plausibility import (
@@ -633,13 +634,9 @@ class ProfileReader:
         xx = x if prev is None else np.concatenate(([prev], x))
         lead = 0 if prev is None else 1
         step = np.diff(xx)
-        bad = np.flatnonzero(step <= 0)
-        if bad.size:
-            i = int(bad[0]) + 1
-            kind = "duplicate distance" if step[i - 1] == 0 else "distance goes backwards"
-            raise _DistanceError(
-                1, f"{kind}: {xx[i]:.10g} m follows {xx[i - 1]:.10g} m (distances must "
-                "increase)", line_of(i - lead))
+        back = first_not_increasing(xx, step)
+        if back is not None:
+            raise _DistanceError(1, back[1], line_of(back[0] - lead))
         if not uniform:
             return
         dev = np.abs(step - self._mean)
