@@ -108,6 +108,13 @@ def output_receptance(
 
 
 @numba.njit(cache=True, inline="always")
+def _workspace(n, m):  # pragma: no cover - compiled
+    """Real and imaginary parts of the ``n × n`` system and of the ``n × m`` right-hand side
+    that :func:`_load_system` fills and :func:`_solve_in_place` solves."""
+    return np.empty((n, n)), np.empty((n, n)), np.empty((n, m)), np.empty((n, m))
+
+
+@numba.njit(cache=True, inline="always")
 def _load_system(M, C, K, Ku, Cu, b, wf, ar, ai, xr, xi):  # pragma: no cover - compiled
     """``a = K − ω²M + iωC`` and ``x = Ku + iωCu`` of batch ``b`` at ``ω = wf``, as real and
     imaginary parts."""
@@ -183,10 +190,7 @@ def _solve_in_place(ar, ai, xr, xi):  # pragma: no cover - compiled
 def _receptance(M, C, K, Ku, Cu, w, G):  # pragma: no cover - compiled
     """``G[b, f] = (K − ω²M + iωC)⁻¹ (Ku + iωCu)`` for every batch ``b`` and frequency."""
     nb, nf, n, m = G.shape
-    ar = np.empty((n, n))
-    ai = np.empty((n, n))
-    xr = np.empty((n, m))
-    xi = np.empty((n, m))
+    ar, ai, xr, xi = _workspace(n, m)
     for b in range(nb):
         for f in range(nf):
             _load_system(M, C, K, Ku, Cu, b, w[f], ar, ai, xr, xi)
@@ -201,10 +205,7 @@ def _output_receptance(M, C, K, Ku, Cu, Dq, Dv, Du, Dw, orders, w, Y):  # pragma
     """``Y[b, f] = ((Dq + iωDv) G + Du + iωDw) · (iω)^order`` with ``G`` solved in place."""
     nb, nf, no, m = Y.shape
     n = M.shape[1]
-    ar = np.empty((n, n))
-    ai = np.empty((n, n))
-    xr = np.empty((n, m))
-    xi = np.empty((n, m))
+    ar, ai, xr, xi = _workspace(n, m)
     for b in range(nb):
         for f in range(nf):
             wf = w[f]
