@@ -162,12 +162,20 @@ def _read_header(path: Path) -> tuple[dict[str, Any], int, int]:
     return head, len(lines), offset
 
 
-def _bin_path(path: Path) -> Path:
-    for cand in (path.with_name(path.name + ".bin"), path.with_suffix(".bin")):
-        if cand.is_file():
-            return cand
-    raise InputFileError(path, f"binary ERD data file not found: {path.name}.bin (or "
-                         f"{path.with_suffix('.bin').name})")
+def _bin_path(path: Path, nchan: int, npts: int, fmt: int) -> Path:
+    """The binary data file of the ERD header ``path``, checked to hold ``nchan × npts``
+    values of ``fmt`` bytes."""
+    cands = (path.with_name(path.name + ".bin"), path.with_suffix(".bin"))
+    bpath = next((cand for cand in cands if cand.is_file()), None)
+    if bpath is None:
+        raise InputFileError(path, f"binary ERD data file not found: {path.name}.bin (or "
+                             f"{path.with_suffix('.bin').name})")
+    size = bpath.stat().st_size
+    need = nchan * npts * fmt
+    if size != need:
+        raise InputFileError(bpath, f"{size} bytes where the header of {path.name} needs "
+                             f"{nchan} x {npts} x {fmt} = {need} (truncated?)")
+    return bpath
 
 
 def _read_text_data(path: Path, offset: int, header_lines: int, nchan: int, npts: int
@@ -310,12 +318,7 @@ def _erd_layout(path: Path, *, elevation_unit: str | None, distance_unit: str | 
 
 def _read_binary_data(path: Path, nchan: int, npts: int, fmt: int, byteorder: str
                       ) -> np.ndarray:
-    bpath = _bin_path(path)
-    size = bpath.stat().st_size
-    need = nchan * npts * fmt
-    if size != need:
-        raise InputFileError(bpath, f"{size} bytes where the header of {path.name} needs "
-                             f"{nchan} x {npts} x {fmt} = {need} (truncated?)")
+    bpath = _bin_path(path, nchan, npts, fmt)
     raw = np.fromfile(bpath, dtype=byteorder + _BIN_DTYPES[fmt])
     z = np.empty((nchan, npts))
     for k in range(nchan):

@@ -672,14 +672,7 @@ class ProfileReader:
         self.units = [u for _, u in self._z_units]
         self.metadata = dict(lay["meta"])
         if head["format"] != -1:
-            bpath = erd._bin_path(path)
-            nchan, npts, fmt = head["nchan"], head["npts"], head["format"]
-            size = bpath.stat().st_size
-            need = nchan * npts * fmt
-            if size != need:
-                raise InputFileError(bpath, f"{size} bytes where the header of {path.name} needs "
-                                     f"{nchan} x {npts} x {fmt} = {need} (truncated?)")
-            self._bin = bpath
+            self._bin = erd._bin_path(path, head["nchan"], head["npts"], head["format"])
 
     def _erd_blocks(self) -> Iterator[np.ndarray]:
         from roadvib.io import erd
