@@ -56,6 +56,7 @@ from typing import Any
 import numpy as np
 
 from roadvib.errors import InputFileError, ParameterError
+from roadvib.io._common import first_not_increasing
 from roadvib.profile import Profile
 from roadvib.profile.quality import Gap, _describe, _runs
 from roadvib.road.plausibility import (
@@ -633,13 +634,9 @@ class ProfileReader:
         xx = x if prev is None else np.concatenate(([prev], x))
         lead = 0 if prev is None else 1
         step = np.diff(xx)
-        bad = np.flatnonzero(step <= 0)
-        if bad.size:
-            i = int(bad[0]) + 1
-            kind = "duplicate distance" if step[i - 1] == 0 else "distance goes backwards"
-            raise _DistanceError(
-                1, f"{kind}: {xx[i]:.10g} m follows {xx[i - 1]:.10g} m (distances must "
-                "increase)", line_of(i - lead))
+        back = first_not_increasing(xx, step)
+        if back is not None:
+            raise _DistanceError(1, back[1], line_of(back[0] - lead))
         if not uniform:
             return
         dev = np.abs(step - self._mean)
@@ -675,14 +672,7 @@ class ProfileReader:
         self.units = [u for _, u in self._z_units]
         self.metadata = dict(lay["meta"])
         if head["format"] != -1:
-            bpath = erd._bin_path(path)
-            nchan, npts, fmt = head["nchan"], head["npts"], head["format"]
-            size = bpath.stat().st_size
-            need = nchan * npts * fmt
-            if size != need:
-                raise InputFileError(bpath, f"{size} bytes where the header of {path.name} needs "
-                                     f"{nchan} x {npts} x {fmt} = {need} (truncated?)")
-            self._bin = bpath
+            self._bin = erd._bin_path(path, head["nchan"], head["npts"], head["format"])
 
     def _erd_blocks(self) -> Iterator[np.ndarray]:
         from roadvib.io import erd
