@@ -8,8 +8,11 @@ regression to super-linear cost shows as ``k`` clearly above 1 (fixed costs such
 the vehicle receptance push ``k`` below 1 at small sizes).
 
 Stages: ``roughness.iri_segments_array`` (100 m segments), ``spectrum.psd`` (Welch,
-100 m … 0.2 m) and ``response.response`` of the paper's half car at 3 speeds on the
-measured profile (its PSD, then the spectral response).
+100 m … 0.2 m), ``response.response`` of the paper's half car at 3 speeds on the
+measured profile (its PSD, then the spectral response), and the batch's whole per-file
+work ``batch.compute.compute_file`` (read a two-track CSV, checks, IRI, ride quality,
+long waves, PSD and ISO 8608 per 100 m segment, response and comfort, default
+configuration) on files of those lengths.
 
 Run: ``python benchmarks/cost_curves.py [--quick]``.
 """
@@ -24,9 +27,16 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("MKL_NUM_THREADS", "1")
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
+import tempfile
+from pathlib import Path
+
 import numpy as np
 
 from _timing import best_of
+from roadvib.batch.compute import compute_file
+from roadvib.batch.config import load_config
+from roadvib.batch.inputs import FileTask
+from roadvib.io import write_profile
 from roadvib.profile import Profile
 from roadvib.profile.generate import iso8608_profile
 from roadvib.response.spectral import response
@@ -49,10 +59,25 @@ def main(quick: bool = False) -> None:
     y = road.elevation[0]
     profiles = [Profile.from_arrays(y[: round(km * 1000 / DX) + 1], DX, name=f"{km:g} km")
                 for km in lengths_km]
+    tmp = tempfile.TemporaryDirectory()
+    config = load_config()
+    files = {}
+    for p in profiles:
+        two = Profile.from_arrays(np.vstack([p.elevation[0], p.elevation[0][::-1]]), DX, name=p.name,
+                                  track_names=("left", "right"))
+        files[p.name] = str(Path(tmp.name) / f"{p.name.replace(' ', '')}.csv")
+        write_profile(two, files[p.name])
+
+    def batch_file(p: Profile) -> None:
+        res = compute_file(FileTask(files[p.name], "bench"), config)
+        if res.error:
+            raise RuntimeError(res.error)
+
     stages = {
         "IRI (100 m segments)": lambda p: roughness.iri_segments_array(p.elevation[0], DX, segment_length=100.0),
         "PSD (Welch)": lambda p: spectrum.psd(p),
         "response (half car, 3 speeds)": lambda p: response(load_vehicle("barbosa2012"), p, SPEEDS),
+        "batch file (2 tracks, all stages)": batch_file,
     }
     print(f"ISO 8608 class C profile at {DX * 1000:g} mm, {lengths_km[0]:g} to {lengths_km[-1]:g} km"
           f" ({n_max:,} samples at most); CPU time of one core, best of 3")
