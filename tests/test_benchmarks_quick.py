@@ -30,7 +30,8 @@ def _run(name: str, flag: str, *more: str) -> str:
 
 @pytest.mark.parametrize(("name", "flag"), [("iri.py", "--quick"), ("frf.py", "--quick"),
                                             ("ride.py", "--quick"), ("compare.py", "--tiny"),
-                                            ("startup.py", "--quick")])
+                                            ("startup.py", "--quick"), ("cost_curves.py", "--quick"),
+                                            ("batch.py", "--quick"), ("analyze.py", "--quick")])
 def test_benchmark_runs(name: str, flag: str) -> None:
     assert _run(name, flag).strip()
 
