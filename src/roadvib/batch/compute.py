@@ -21,13 +21,19 @@ three times the longest wavelength of the long-wave band on each side, so that f
 settle outside the segments they report on. Nothing but the small result tables leaves
 the worker.
 
-An analysis whose library module is not installed in this version is left out (its
-columns are absent) and named in the result's ``skipped`` list.
+Per file, everything that depends only on the vehicle, the speeds and a segment's
+frequency grid (the receptance, the quadrature weights, the delay phases, the pair
+products of the receptances, the ISO 2631-1 weightings, the ISO 8608 band masks) is
+computed once and reused for every segment and track; the segments' spectra, their
+ISO 8608 fits, response and comfort values are then evaluated together, with the same
+arithmetic per segment as the single-segment library calls (the tables are bit for bit
+those of :func:`roadvib.road.spectrum.psd`, :func:`roadvib.road.spectrum.classify`,
+:func:`roadvib.response.spectral.response` and
+:func:`roadvib.response.comfort.spectral_comfort` per segment).
 """
 
 from __future__ import annotations
 
-import importlib
 import math
 import time
 import traceback
@@ -44,7 +50,15 @@ from roadvib.batch.config import BatchConfig
 from roadvib.batch.inputs import FileTask, input_identity
 from roadvib.errors import AnalysisError, InputFileError, RoadvibError
 from roadvib.profile import Profile
+from roadvib.response import comfort as comfort_mod
+from roadvib.response import spectral as resp_mod
+from roadvib.road import ride_quality as ride_mod
+from roadvib.road import roughness as rough
+from roadvib.road import spectrum as spec
+from roadvib.road.input_spectrum import RoadSpectrum, check_band
 from roadvib.road.plausibility import check_iri_sampling
+from roadvib.vehicle import kernels
+from roadvib.vehicle.base import VehicleModel
 
 __all__ = ["FileResult", "compute_file", "segment_grid"]
 
@@ -69,7 +83,7 @@ class FileResult:
     warnings
         Data warnings raised while reading or computing.
     skipped
-        Analyses left out because their module is not available.
+        Analyses left out (none at present; kept in the report's layout).
     identity
         Size, modification time and content hash of the input as read
         (:func:`~roadvib.batch.inputs.input_identity`), recorded for ``--resume``.
@@ -88,16 +102,6 @@ class FileResult:
     skipped: list[str] = field(default_factory=list)
     identity: dict[str, Any] | None = None
     timings: dict[str, float] = field(default_factory=dict)
-
-
-def _optional(module: str) -> Any:
-    """The module, or ``None`` when this roadvib version does not have it."""
-    try:
-        return importlib.import_module(module)
-    except ModuleNotFoundError as exc:
-        if exc.name and (exc.name == module or module.startswith(exc.name + ".")):
-            return None
-        raise
 
 
 def segment_grid(profile: Profile, segment_length: float) -> tuple[np.ndarray, np.ndarray]:
@@ -162,10 +166,7 @@ def _check(profile: Profile, config: BatchConfig, task: FileTask) -> None:
 
 
 # ---------------------------------------------------------------------- stages
-def _iri(profile: Profile, config: BatchConfig, start: np.ndarray) -> dict[str, np.ndarray] | None:
-    rough = _optional("roadvib.road.roughness")
-    if rough is None:
-        return None
+def _iri(profile: Profile, config: BatchConfig, start: np.ndarray) -> dict[str, np.ndarray]:
     two = profile if profile.n_tracks <= 2 else profile.select(0, 1)  # no copy when <= 2
     res = rough.iri_segments(two, segment_length=config.segment_length_m)
     vals = np.full((2, start.size), np.nan)
@@ -181,9 +182,8 @@ def _ride(chunk: Profile, start: np.ndarray, end: np.ndarray, cols: dict[str, An
           sl: slice) -> None:
     """Ride Number, profilograph PI0 (in/mi) and localized-roughness counts of the chunk's
     segments ``[start, end)`` into ``cols[...][sl]`` (the overlap feeds the filters)."""
-    ride = _optional("roadvib.road.ride_quality")
     two = chunk if chunk.n_tracks <= 2 else chunk.select(0, 1)
-    res = ride.ride_quality(two, bounds=(start, end))
+    res = ride_mod.ride_quality(two, bounds=(start, end))
     cols["rn"][sl] = res.rn
     cols["pi0_in_per_mi"][sl] = res.pi0_in_per_mi
     cols["localized_roughness_events"][sl] = res.localized_events
@@ -199,27 +199,31 @@ def _band_rms_mm(chunk: Profile, band_m: tuple[float, float], lo: np.ndarray, hi
     sos = butter(4, [1.0 / band_m[1] / nyq, 1.0 / band_m[0] / nyq], btype="bandpass", output="sos")
     z = chunk.elevation - chunk.elevation.mean(axis=1, keepdims=True)
     zf = sosfiltfilt(sos, z, axis=1, padtype="odd", padlen=min(z.shape[1] - 1, 3 * round(band_m[1] / chunk.dx)))
-    x = chunk.distance
+    x = chunk.distance  # increasing: the samples with a - 1e-9 <= x < b - 1e-9 are a run
+    i0 = np.searchsorted(x, lo - 1e-9, side="left")
+    i1 = np.searchsorted(x, hi - 1e-9, side="left")
     out = np.empty((chunk.n_tracks, lo.size))
-    for j, (a, b) in enumerate(zip(lo, hi, strict=True)):
-        m = (x >= a - 1e-9) & (x < b - 1e-9)
-        out[:, j] = np.sqrt(np.mean(zf[:, m] ** 2, axis=1)) * 1e3
+    for j, (a, b) in enumerate(zip(i0, i1, strict=True)):
+        # column-major, as a boolean-mask copy ``zf[:, mask]`` is (the same summation order)
+        out[:, j] = np.sqrt(np.mean(np.asfortranarray(zf[:, a:b]) ** 2, axis=1)) * 1e3
     return out
 
 
 def _segment_spectra(chunk: Profile, config: BatchConfig, start: np.ndarray, end: np.ndarray
-                     ) -> list[Any] | None:
-    """Displacement PSD (:func:`roadvib.road.spectrum.psd`) of each segment ``[start, end]`` of
-    ``chunk``, or ``None`` when the spectrum module is not available."""
-    spec = _optional("roadvib.road.spectrum")
-    if spec is None:
-        return None
+                     ) -> list[spec.SpatialSpectrum | None]:
+    """Displacement PSD (:func:`roadvib.road.spectrum.psd`) of the left and right tracks of
+    each segment ``[start, end]`` of ``chunk`` (``None`` for a segment too short), batched
+    (:func:`roadvib.road.spectrum.psd_many`)."""
     longest = 1.0 / config.bands.response_cycles_per_m[0]
     shortest = max(1.0 / config.bands.response_cycles_per_m[1], 4 * chunk.dx)
     tracks = list(range(min(2, chunk.n_tracks)))
-    return [spec.psd(window(chunk, a, b), longest_wavelength=longest, shortest_wavelength=shortest,
-                     tracks=tracks) if _long_enough(a, b, config) else None
-            for a, b in zip(start, end, strict=True)]
+    keep = [j for j, (a, b) in enumerate(zip(start, end, strict=True)) if _long_enough(a, b, config)]
+    got = spec.psd_many([window(chunk, start[j], end[j]) for j in keep], longest_wavelength=longest,
+                        shortest_wavelength=shortest, tracks=tracks)
+    out: list[spec.SpatialSpectrum | None] = [None] * start.size
+    for j, sp in zip(keep, got, strict=True):
+        out[j] = sp
+    return out
 
 
 def _long_enough(a: float, b: float, config: BatchConfig) -> bool:
@@ -227,17 +231,19 @@ def _long_enough(a: float, b: float, config: BatchConfig) -> bool:
     return bool(b - a >= 0.5 * config.segment_length_m * (1 - 1e-9))
 
 
-def _iso8608(spectra: list[Any]) -> dict[str, Any]:
-    """ISO 8608 class and Gd(n0) (w = 2, m³) of the left and right tracks of each spectrum."""
-    spec = importlib.import_module("roadvib.road.spectrum")
+def _iso8608(spectra: list[spec.SpatialSpectrum | None]) -> dict[str, Any]:
+    """ISO 8608 class and Gd(n0) (w = 2, m³) of the left and right tracks of each spectrum
+    (:func:`roadvib.road.spectrum_iso.classify_many`)."""
+    from roadvib.road.spectrum_iso import classify_many
+
     cls: list[list[str | None]] = [[None] * len(spectra) for _ in range(2)]
     g0 = np.full((2, len(spectra)), np.nan)
-    for j, sp in enumerate(spectra):
-        if sp is None:
-            continue
-        for k, fit in enumerate(spec.classify(sp).values()):
-            cls[k][j] = fit.iso_class
-            g0[k, j] = fit.gd_n0_m3
+    have = [j for j, sp in enumerate(spectra) if sp is not None]
+    classes, gd = classify_many([spectra[j] for j in have])  # type: ignore[misc]
+    for i, j in enumerate(have):
+        for k, (c, g) in enumerate(zip(classes[i], gd[i], strict=True)):
+            cls[k][j] = c
+            g0[k, j] = g
     return {"iso8608_class_left": cls[0], "iso8608_class_right": cls[1],
             "iso8608_gd_n0_left_m3": g0[0], "iso8608_gd_n0_right_m3": g0[1]}
 
@@ -250,44 +256,144 @@ RESPONSE_OUTPUTS = {
 RESPONSE_COLUMNS = ("segment", "track", "start_m", "end_m", "vehicle", "speed_km_per_h",
                     *RESPONSE_OUTPUTS.values(), "aw_m_per_s2", "comfort_class")
 _TRACKS = ("left", "right")
+#: Points of the comfort frequency grid (log-spaced over each speed's band).
+COMFORT_POINTS = 1200
 
 
-def _response(chunk: Profile, config: BatchConfig, models: dict[str, Any], seg0: int,
-              start: np.ndarray, end: np.ndarray, spectra: list[Any] | None,
-              rows: dict[str, list[Any]], timings: dict[str, float]) -> np.ndarray:
+class _Grid:
+    """What :func:`roadvib.response.spectral.response` computes from the vehicle, the speeds
+    and a spectrum's frequency grid alone, for a one-track-group vehicle: the band, the
+    frequency grid and its clipped trapezoid weights, the receptance, the delay-phase
+    blocks and the pair products of :func:`roadvib.vehicle.kernels.weighted_power`, so that
+    per segment only ``Σ P · (S w cos, S w sin)`` remains (one product of the same shapes as
+    in ``weighted_power``: the same bits)."""
+
+    def __init__(self, model: VehicleModel, outs: list[str], v: np.ndarray,
+                 band: tuple[float, float], support: tuple[float, float]) -> None:
+        n1, n2 = check_band(band)
+        lo_s, hi_s = support
+        self.n1e, self.n2e = max(n1, lo_s), min(n2, hi_s)
+        if not self.n1e < self.n2e:
+            raise AnalysisError(
+                f"band {n1:g}-{n2:g} cycles/m lies outside the road PSD's range {lo_s:g}-{hi_s:g} cycles/m"
+            )
+        ppd = resp_mod.DEFAULT_POINTS_PER_DECADE
+        f_lo, f_hi = float(v.min()) * self.n1e, float(v.max()) * self.n2e
+        npts = int(np.ceil(np.log10(f_hi / f_lo) * ppd)) + 1
+        f = np.geomspace(f_lo, f_hi, max(npts, 3))
+        self.f, self.v = f, v
+        self.wq = resp_mod.clipped_trapezoid_weights(f, v * self.n1e, v * self.n2e)  # (V, f)
+        Y = model.output_receptance(f, outs)  # (f, o, m)
+        w = 2 * np.pi * f
+        x = np.asarray(model.input_offsets_m(), dtype=float)
+        groups = np.asarray(model.input_tracks(), dtype=int)
+        # the block layout of kernels.weighted_power (weights only: one track group)
+        slots: dict[tuple[float, bool], tuple[int, int]] = {}
+        pairs = []
+        m = x.size
+        for j in range(m):
+            for k in range(j, m):
+                cross = bool(groups[j] != groups[k])
+                if cross:
+                    continue
+                dx = float(x[j] - x[k])
+                if (dx, cross) not in slots:
+                    n_used = 2 * len(slots) - sum(1 for d, _ in slots if d == 0.0)
+                    slots[dx, cross] = (n_used, -1 if dx == 0.0 else n_used + 1)
+                pairs.append((j, k, *slots[dx, cross], 1.0 if j == k else 2.0))
+        nf, no = Y.shape[-3], Y.shape[-2]
+        self.n_blocks = max(max(r, i) for _, _, r, i, _ in pairs) + 1
+        self.trig = [(r, i, None if i < 0 else np.cos(w[:, None] * dx / v[None, :]),
+                      None if i < 0 else np.sin(w[:, None] * dx / v[None, :]))
+                     for (dx, _), (r, i) in slots.items()]
+        Yb = np.ascontiguousarray(Y, dtype=complex).reshape(-1, nf, no, m)
+        self.P = np.zeros((Yb.shape[0] * no, self.n_blocks * nf))
+        pj, pk, pr, pi_, pf = (np.array(c) for c in zip(*pairs, strict=True))
+        kernels._pair_products(Yb, pj.astype(np.int64), pk.astype(np.int64), pr.astype(np.int64),
+                               pi_.astype(np.int64), pf.astype(float), self.P)
+        self.no = no
+
+    def rms(self, road: RoadSpectrum) -> np.ndarray:
+        """RMS ``(o, V)`` on ``road`` (as ``response(...).rms``)."""
+        f, v = self.f, self.v
+        S = road.temporal_psd(f[None, :], v[:, None])  # (V, f)
+        W = np.broadcast_to(np.asarray(S * self.wq, dtype=float), (v.size, f.size))
+        blocks = np.empty((self.n_blocks, f.size, v.size))
+        Wt = W.T
+        for r, i, c, s in self.trig:
+            if i < 0:
+                blocks[r] = Wt
+            else:
+                np.multiply(Wt, c, out=blocks[r])
+                np.multiply(Wt, s, out=blocks[i])
+        ms = (self.P @ blocks.reshape(self.n_blocks * f.size, v.size)).reshape(self.no, v.size)
+        return np.sqrt(np.maximum(ms, 0.0))
+
+
+def _response(chunk: Profile, config: BatchConfig, models: dict[str, VehicleModel], seg0: int,
+              start: np.ndarray, end: np.ndarray, spectra: list[spec.SpatialSpectrum | None],
+              rows: dict[str, list[Any]], timings: dict[str, float],
+              grids: dict[tuple[Any, ...], Any]) -> np.ndarray:
     """Append to ``rows`` (segment x track x vehicle x speed) the response RMS and ISO 2631-1
-    comfort by the spectral method on each segment's own PSD; return the worst a_w
-    (m/s², NaN without the comfort module) per segment. The seconds spent in the comfort
-    evaluation are added to ``timings["comfort"]``."""
-    resp_mod = importlib.import_module("roadvib.response.spectral")
-    comfort = _optional("roadvib.response.comfort")
+    comfort by the spectral method on each segment's own PSD; return the worst a_v
+    (m/s²) per segment. The seconds spent in the comfort evaluation are added to
+    ``timings["comfort"]``. ``grids`` holds this file's per-grid precomputations."""
     speeds = np.asarray(config.speeds_m_s)
+    v = np.atleast_1d(np.asarray(speeds, dtype=float))
     band = config.bands.response_cycles_per_m
     aw_max = np.full(start.size, np.nan)
     outputs = {label: [o for o in RESPONSE_OUTPUTS if o in model.output_names()]
                for label, model in models.items()}
-    for j, (a, b) in enumerate(zip(start, end, strict=True)):
-        if not _long_enough(a, b, config):
-            continue
-        road = spectra[j] if spectra is not None else window(chunk, a, b)
-        for k in range(min(2, chunk.n_tracks)):
+    segs = [j for j, (a, b) in enumerate(zip(start, end, strict=True)) if _long_enough(a, b, config)]
+    n_tracks = min(2, chunk.n_tracks)
+    # (segment, track, vehicle) -> (rms (o, V), band (n1, n2), road spectrum of the comfort)
+    res: dict[tuple[int, int, str], tuple[np.ndarray, tuple[float, float], RoadSpectrum]] = {}
+    for j in segs:
+        sp = spectra[j]
+        assert sp is not None
+        for k in range(n_tracks):
             for label, model in models.items():
                 outs = outputs[label]
-                r = resp_mod.response(road, speeds, vehicle=model, outputs=outs, band=band,
-                                      keep_psd=False, track=k)
-                n1, n2 = r.band_cycles_per_m
-                for iv, v in enumerate(speeds):
-                    aw, cls = None, None
-                    if comfort is not None:
-                        tc = time.perf_counter()
-                        f = np.geomspace(v * n1, v * n2, 1200)
-                        c = comfort.spectral_comfort(model, f, v, r.road.temporal_psd(f, v))
-                        # the ISO 2631-1 comfort value a_v (weighted axes with their factors) and its label
-                        aw, cls = float(c["vibration_total_value_m_s2"]), str(c["class"])
-                        aw_max[j] = np.nanmax([aw_max[j], aw])
-                        timings["comfort"] = timings.get("comfort", 0.0) + time.perf_counter() - tc
-                    values = [seg0 + j, _TRACKS[k], float(a), float(b), label, float(v * 3.6),
-                              *(float(r.rms[outs.index(o), iv]) if o in outs else None
+                groups = np.asarray(model.input_tracks(), dtype=int)
+                if np.any(groups != groups[0]):  # two tracks: the library's own path
+                    r = resp_mod.response(sp, speeds, vehicle=model, outputs=outs, band=band,
+                                          keep_psd=False, track=k)
+                    res[j, k, label] = (r.rms, r.band_cycles_per_m, r.road)
+                    continue
+                road = RoadSpectrum.from_spectrum(sp, track=k)
+                key = ("response", label, sp.n.tobytes())
+                if key not in grids:
+                    grids[key] = _Grid(model, outs, v, band, road.support)
+                g = grids[key]
+                rms = g.rms(road)
+                resp_mod.warn_if_wheel_lifts_off(outs, rms, speeds_m_s=v)
+                res[j, k, label] = (rms, (g.n1e, g.n2e), road)
+    tc = time.perf_counter()
+    comfort: dict[tuple[int, int, str, int], tuple[float, str]] = {}
+    for label, model in models.items():
+        for iv, vv in enumerate(speeds):
+            by_grid: dict[tuple[float, float], list[tuple[int, int]]] = {}
+            for j in segs:
+                for k in range(n_tracks):
+                    by_grid.setdefault(res[j, k, label][1], []).append((j, k))
+            for (n1, n2), members in by_grid.items():
+                f = np.geomspace(vv * n1, vv * n2, COMFORT_POINTS)
+                psds = np.stack([res[j, k, label][2].temporal_psd(f, vv) for j, k in members])
+                a_v, classes = comfort_mod.spectral_comfort_rows(model, f, vv, psds)
+                for (j, k), a, c in zip(members, a_v, classes, strict=True):
+                    comfort[j, k, label, iv] = (float(a), c)
+    timings["comfort"] = timings.get("comfort", 0.0) + time.perf_counter() - tc
+    for j in segs:
+        a, b = start[j], end[j]
+        for k in range(n_tracks):
+            for label in models:
+                outs = outputs[label]
+                rms = res[j, k, label][0]
+                for iv, vv in enumerate(speeds):
+                    aw, cls = comfort[j, k, label, iv]
+                    aw_max[j] = np.nanmax([aw_max[j], aw])
+                    values = [seg0 + j, _TRACKS[k], float(a), float(b), label, float(vv * 3.6),
+                              *(float(rms[outs.index(o), iv]) if o in outs else None
                                 for o in RESPONSE_OUTPUTS), aw, cls]
                     for col, val in zip(RESPONSE_COLUMNS, values, strict=True):
                         rows[col].append(val)
@@ -298,7 +404,8 @@ def _locate(chunk: Profile, config: BatchConfig, models: dict[str, Any], start: 
             end: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Segments overlapping a section flagged by :func:`roadvib.decisions.locate.locate` (any vehicle,
     highest speed, left track) and the dominant wavelength (m) of the best such section."""
-    loc_mod = importlib.import_module("roadvib.decisions.locate")
+    from roadvib.decisions.locate import locate
+
     flag = np.zeros(start.size, bool)
     wavelength = np.full(start.size, np.nan)
     best = np.full(start.size, -np.inf)
@@ -306,9 +413,9 @@ def _locate(chunk: Profile, config: BatchConfig, models: dict[str, Any], start: 
     if chunk.length < lc.window_m:
         return flag, wavelength
     for model in models.values():
-        res = loc_mod.locate(chunk, max(config.speeds_m_s), vehicle=model, window_m=lc.window_m,
-                             threshold_m_s2=lc.a_v_threshold_m_per_s2,
-                             band=config.bands.response_cycles_per_m, track=0)
+        res = locate(chunk, max(config.speeds_m_s), vehicle=model, window_m=lc.window_m,
+                     threshold_m_s2=lc.a_v_threshold_m_per_s2,
+                     band=config.bands.response_cycles_per_m, track=0)
         for sec in res.sections:
             hit = (sec.start_m < end) & (sec.end_m > start) & (sec.score > best)
             flag |= hit
@@ -403,28 +510,12 @@ def _analyse(profile: Profile, config: BatchConfig, task: FileTask, result: File
             timings[name] = timings.get(name, 0.0) + time.perf_counter() - t
 
     iri = staged("iri", lambda: _iri(profile, config, start))
-    if iri is None:
-        result.skipped.append("iri (roadvib.road.roughness not available)")
-    else:
-        cols.update(iri)
-    have_ride = _optional("roadvib.road.ride_quality") is not None
-    if have_ride:
-        cols.update({"rn": np.full(nseg, np.nan), "pi0_in_per_mi": np.full(nseg, np.nan),
-                     "localized_roughness_events": np.zeros(nseg, np.int64)})
-    else:
-        result.skipped.append("ride (roadvib.road.ride_quality not available)")
+    cols.update(iri)
+    cols.update({"rn": np.full(nseg, np.nan), "pi0_in_per_mi": np.full(nseg, np.nan),
+                 "localized_roughness_events": np.zeros(nseg, np.int64)})
+    from roadvib.vehicle.library import vehicle_from_dict
 
-    have_spec = _optional("roadvib.road.spectrum") is not None
-    have_resp = _optional("roadvib.response.spectral") is not None
-    have_comfort = have_resp and _optional("roadvib.response.comfort") is not None
-    for mod, ok in (("spectrum", have_spec), ("response", have_resp), ("comfort", have_comfort)):
-        if not ok:
-            result.skipped.append(f"{mod} (roadvib.{mod} not available)")
-    models: dict[str, Any] = {}
-    if have_resp or config.locate.enabled:
-        from roadvib.vehicle.library import vehicle_from_dict
-
-        models = {k: _cache_receptance(vehicle_from_dict(v)) for k, v in config.vehicle_specs.items()}
+    models = {k: _cache_receptance(vehicle_from_dict(v)) for k, v in config.vehicle_specs.items()}
 
     lw = np.full((2, nseg), np.nan)
     aw_max = np.full(nseg, np.nan)
@@ -432,19 +523,17 @@ def _analyse(profile: Profile, config: BatchConfig, task: FileTask, result: File
     rows: dict[str, list[Any]] = {k: [] for k in RESPONSE_COLUMNS}
     loc_flag = np.zeros(nseg, bool)
     loc_wavelength = np.full(nseg, np.nan)
+    grids: dict[tuple[Any, ...], Any] = {}  # this file's per-grid precomputations
     for sl, chunk in _chunks(profile, config, start, end):
         s0, s1 = start[sl], end[sl]
-        if have_ride:
-            staged("ride", partial(_ride, chunk, s0, s1, cols, sl))
+        staged("ride", partial(_ride, chunk, s0, s1, cols, sl))
         vals = staged("long_wave", partial(_band_rms_mm, chunk, config.bands.long_wave_m, s0, s1))
-        lw[: vals.shape[0], sl] = vals
+        lw[: min(2, vals.shape[0]), sl] = vals[:2]  # left and right: the first two tracks
         spectra = staged("spectrum", partial(_segment_spectra, chunk, config, s0, s1))
-        if spectra is not None:
-            for k, v in staged("iso8608", partial(_iso8608, spectra)).items():
-                iso.setdefault(k, []).extend(v)
-        if have_resp:
-            aw_max[sl] = staged("response", partial(
-                _response, chunk, config, models, sl.start, s0, s1, spectra, rows, timings))
+        for k, v in staged("iso8608", partial(_iso8608, spectra)).items():
+            iso.setdefault(k, []).extend(v)
+        aw_max[sl] = staged("response", partial(
+            _response, chunk, config, models, sl.start, s0, s1, spectra, rows, timings, grids))
         if config.locate.enabled:
             loc_flag[sl], loc_wavelength[sl] = staged("locate", partial(
                 _locate, chunk, config, models, s0, s1))
@@ -456,14 +545,12 @@ def _analyse(profile: Profile, config: BatchConfig, task: FileTask, result: File
     cols["long_wave_rms_right_mm"] = lw[1]
     for k, v in iso.items():
         cols[k] = pa.array(v, pa.string()) if "class" in k else np.asarray(v)
-    if have_comfort:
-        cols["aw_max_m_per_s2"] = aw_max
+    cols["aw_max_m_per_s2"] = aw_max
 
     th = config.thresholds
-    none = np.zeros(nseg, bool)
-    cols["repair_iri"] = cols["iri_mri_m_per_km"] > th.iri_repair_m_per_km if iri else none
+    cols["repair_iri"] = cols["iri_mri_m_per_km"] > th.iri_repair_m_per_km
     cols["repair_long_wave"] = np.nanmax(lw, axis=0) > th.long_wave_repair_mm
-    cols["repair_comfort"] = aw_max > th.aw_repair_m_per_s2 if have_comfort else none
+    cols["repair_comfort"] = aw_max > th.aw_repair_m_per_s2
     cols["repair"] = cols["repair_iri"] | cols["repair_long_wave"] | cols["repair_comfort"]
     if config.locate.enabled:
         cols["repair_locate"] = loc_flag

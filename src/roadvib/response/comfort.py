@@ -84,6 +84,7 @@ __all__ = [
     "seat_axes",
     "seat_outputs",
     "spectral_comfort",
+    "spectral_comfort_rows",
     "time_comfort",
     "vibration_total_value",
     "weight_time_history",
@@ -197,8 +198,31 @@ def weighted_rms_from_psd(frequency_hz: np.ndarray, psd: np.ndarray, weighting: 
     g = np.asarray(psd, dtype=float)
     if f.ndim != 1 or g.shape != f.shape:
         raise ParameterError("psd", f"PSD of shape {g.shape} does not match {f.size} frequencies")
-    w2 = weighting_magnitude(f, weighting) ** 2
+    w2 = weighting_squared(f, weighting)
     return float(np.sqrt(max(float(np.trapezoid(w2 * g, f)), 0.0)))
+
+
+_WEIGHTING_CACHE: dict[tuple[str, int, bytes], np.ndarray] = {}
+_WEIGHTING_CACHE_SIZE = 64
+
+
+def weighting_squared(frequency_hz: np.ndarray, weighting: str = "Wk") -> np.ndarray:
+    """``|W(f)|²`` of an ISO 2631-1 weighting on a frequency grid (Hz), dimensionless.
+
+    Memoised on the grid (exact bytes) and the weighting, since a batch evaluates comfort
+    on the same grid for every segment: the values are those of
+    ``weighting_magnitude(f, weighting) ** 2`` (a read-only array is returned).
+    """
+    f = np.ascontiguousarray(frequency_hz, dtype=float)
+    key = (weighting, f.size, f.tobytes())
+    w2 = _WEIGHTING_CACHE.get(key)
+    if w2 is None:
+        w2 = weighting_magnitude(f, weighting) ** 2
+        w2.setflags(write=False)
+        if len(_WEIGHTING_CACHE) >= _WEIGHTING_CACHE_SIZE:
+            _WEIGHTING_CACHE.pop(next(iter(_WEIGHTING_CACHE)))
+        _WEIGHTING_CACHE[key] = w2
+    return w2
 
 
 def weighting_sos(weighting: str, fs: float) -> np.ndarray:
@@ -375,6 +399,72 @@ def spectral_comfort(
                     g += np.abs(h[:, tracks == t].sum(axis=1)) ** 2
             res[seat.name][axis] = weighted_rms_from_psd(f, g * s, AXIS_WEIGHTING[axis])
     return comfort_summary(res, method="spectral", x_m={p.name: p.x_m for p in seats})
+
+
+def spectral_comfort_rows(
+    model: VehicleModel,
+    frequency_hz: np.ndarray,
+    speed_m_s: float,
+    temporal_psds: np.ndarray,
+    *,
+    seats: Sequence[SeatPoint] = DEFAULT_SEATS,
+) -> tuple[np.ndarray, list[str]]:
+    """Comfort value ``a_v`` and class of the reference seat for many road PSDs on one grid.
+
+    The same numbers, bit for bit, as ``spectral_comfort(model, f, V, psd)`` for each row
+    ``psd`` of ``temporal_psds`` (its ``vibration_total_value_m_s2`` and ``class``), but the
+    seat FRFs, their power and the weightings are computed once for all rows (a batch:
+    every segment of a file on the same grid).
+
+    Parameters
+    ----------
+    model
+        The vehicle.
+    frequency_hz
+        Frequency grid, Hz (> 0, increasing).
+    speed_m_s
+        Speed, m/s.
+    temporal_psds
+        One-sided temporal road PSDs ``S(f)``, m²/Hz, ``(rows, f)`` (inputs on different
+        tracks taken as uncorrelated with that PSD, as :func:`spectral_comfort` with a 1-D PSD).
+    seats
+        Seat points (default the CG); the first is the reference point.
+
+    Returns
+    -------
+    a_v : numpy.ndarray
+        Vibration total value of the reference seat per row, m/s².
+    classes : list of str
+        Its ISO 2631-1 Annex C label per row.
+    """
+    f = np.asarray(frequency_hz, dtype=float)
+    S = np.asarray(temporal_psds, dtype=float)
+    if S.ndim != 2 or S.shape[1] != f.size:
+        raise ParameterError("temporal_psds", f"PSDs of shape {S.shape} do not match {f.size} frequencies")
+    if not seats:
+        raise ParameterError("seats", "at least one seat point is needed")
+    seat = seats[0]
+    outs = seat_outputs(model, seats)
+    Y = model.output_receptance(f, outs)  # (f, o, m)
+    offs = np.asarray(model.input_offsets_m(), dtype=float)
+    tracks = np.asarray(model.input_tracks(), dtype=int)
+    ph = np.exp(-2j * np.pi * f[:, None] * offs[None, :] / float(speed_m_s))  # (f, m)
+    d = np.diff(f)
+    axes: dict[str, np.ndarray] = {}
+    for axis, comb in seat_axes(model, seat).items():
+        h = np.zeros((f.size, offs.size), dtype=complex)
+        for o, c in comb.items():
+            h += c * Y[:, outs.index(o), :]
+        h *= ph
+        g = np.zeros_like(f)
+        for t in np.unique(tracks):
+            g += np.abs(h[:, tracks == t].sum(axis=1)) ** 2
+        y = weighting_squared(f, AXIS_WEIGHTING[axis]) * (g * S)  # as weighted_rms_from_psd
+        ms = (d * (y[:, 1:] + y[:, :-1]) / 2.0).sum(axis=-1)  # np.trapezoid, per row
+        axes[axis] = np.array([float(np.sqrt(max(float(m), 0.0))) for m in ms])
+    a_v = np.array([vibration_total_value({a: float(v[i]) for a, v in axes.items()})
+                    for i in range(S.shape[0])])
+    return a_v, [comfort_class(float(a)) for a in a_v]
 
 
 def time_comfort(

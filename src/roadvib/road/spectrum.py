@@ -79,6 +79,7 @@ __all__ = [
     "fit_iso8608",
     "peaks",
     "psd",
+    "psd_many",
     "record_psd",
     "signature",
     "welch_psd",
@@ -457,6 +458,61 @@ def psd(
         n_averages=int(n_avg), band=(float(n_lo), float(n_hi)), window=window,
         detrend=detrend, overlap=float(overlap), notes=tuple(notes), name=sel.name,
     )
+
+
+def psd_many(profiles: Sequence[Profile], **options: Any) -> list[SpatialSpectrum]:
+    """:func:`psd` of each of many profiles (e.g. the segments of a road), batched.
+
+    The result is exactly ``[psd(p, **options) for p in profiles]``, bit for bit: profiles
+    of the same length, spacing and tracks share one :func:`psd` call for the band, notes
+    and frequency grid, and their Welch periodograms are one :func:`scipy.signal.periodogram`
+    over all of them (every row's arithmetic is that of its own call: the detrending, which
+    is a least-squares fit per slice, runs per profile as scipy runs it).
+
+    Parameters
+    ----------
+    profiles
+        Profiles (elevations in m).
+    **options
+        As :func:`psd` (``longest_wavelength``, ``shortest_wavelength``, ``segment_length``,
+        ``window``, ``detrend``, ``overlap``, ``tracks``).
+
+    Returns
+    -------
+    list of SpatialSpectrum
+        One per profile, in order.
+    """
+    from dataclasses import replace
+
+    from scipy.signal import detrend as _detrend
+    from scipy.signal import periodogram
+
+    tracks = options.get("tracks")
+    sels = [p if tracks is None else p.select(*tracks) for p in profiles]
+    groups: dict[tuple[Any, ...], list[int]] = {}
+    for i, sel in enumerate(sels):
+        groups.setdefault((sel.n_samples, sel.dx, sel.track_names), []).append(i)
+    out: list[SpatialSpectrum | None] = [None] * len(sels)
+    for idx in groups.values():
+        first = psd(sels[idx[0]], **{k: v for k, v in options.items() if k != "tracks"})
+        out[idx[0]] = first
+        rest = idx[1:]
+        if not rest:
+            continue
+        nperseg = round(first.segment_length_m / first.dx)
+        starts = _segment_starts(sels[idx[0]].n_samples, nperseg, first.overlap)
+        acc: np.ndarray | None = None
+        for i0 in starts:
+            pieces = [sels[i].elevation[..., i0:i0 + nperseg] for i in rest]
+            stack = np.concatenate([_detrend(z, type=first.detrend, axis=-1) for z in pieces])
+            _, g = periodogram(stack, fs=1.0 / first.dx, window=first.window, detrend=False,
+                               scaling="density", axis=-1)
+            acc = g if acc is None else acc + g
+        assert acc is not None
+        gd = (acc / starts.size).reshape(len(rest), -1, first.n.size)
+        for j, i in enumerate(rest):
+            out[i] = replace(first, gd=gd[j], name=sels[i].name)
+    return [s for s in out if s is not None]
 
 
 # ---------------------------------------------------------------------- signature

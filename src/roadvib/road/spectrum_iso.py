@@ -29,6 +29,7 @@ References
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -48,6 +49,7 @@ __all__ = [
     "band_average",
     "band_centres",
     "classify",
+    "classify_many",
     "classify_segments",
     "fit_iso8608",
 ]
@@ -265,6 +267,103 @@ def classify(spectrum: SpatialSpectrum, **options: object) -> dict[str, ISO8608F
         name: fit_iso8608(spectrum, track=i, **options)  # type: ignore[arg-type]
         for i, name in enumerate(spectrum.track_names)
     }
+
+
+def classify_many(spectra: Sequence[SpatialSpectrum], *, fraction: int = 3
+                  ) -> tuple[list[list[str]], np.ndarray]:
+    """ISO 8608 class and ``Gd(n0)`` with ``w = 2`` of every track of many spectra, batched.
+
+    The same numbers as ``[classify(sp) for sp in spectra]`` (their ``iso_class`` and
+    ``gd_n0_m3``, bit for bit; the same errors, first in order): the fit with ``w = 2`` is a
+    weighted mean (closed form), so no optimiser runs; spectra on the same frequency grid,
+    band and degrees of freedom share the band masks, weights and model, and the band
+    means of all their tracks are taken at once. The free fit (``w``) is not computed;
+    use :func:`fit_iso8608` for it.
+
+    Parameters
+    ----------
+    spectra
+        Results of :func:`~roadvib.road.spectrum.psd` (each on its own valid band).
+    fraction
+        3 (third octaves, default) or 1 (octaves).
+
+    Returns
+    -------
+    classes : list of list of str
+        ``classes[i][t]``: class letter of spectrum ``i``, track ``t``.
+    gd_n0 : numpy.ndarray
+        ``gd_n0[i][t]``: ``Gd(n0)`` (w = 2), m³ (an object array when the spectra have
+        different numbers of tracks, else ``(n_spectra, n_tracks)``).
+    """
+    rows: list[np.ndarray | None] = [None] * len(spectra)
+    groups: dict[tuple[Any, ...], list[int]] = {}
+    for i, sp in enumerate(spectra):
+        key = (sp.n.tobytes(), sp.band, sp.degrees_of_freedom, sp.gd.shape[0])
+        groups.setdefault(key, []).append(i)
+    failure: tuple[int, Exception] | None = None
+    for idx in groups.values():
+        sp0 = spectra[idx[0]]
+        try:
+            plan = _w2_plan(sp0.n, sp0.band, fraction, sp0.degrees_of_freedom)
+        except AnalysisError as exc:  # too few bands: every spectrum of the group fails
+            failure = min(failure or (idx[0], exc), (idx[0], exc), key=lambda t: t[0])
+            continue
+        g = np.concatenate([spectra[i].gd for i in idx])  # (k * tracks, f)
+        try:
+            g0 = plan(g)
+        except _ZeroBand as zb:
+            first = idx[zb.row // sp0.gd.shape[0]]
+            exc = AnalysisError("the PSD is zero in a band; cannot fit ISO 8608 (flat profile?)")
+            failure = min(failure or (first, exc), (first, exc), key=lambda t: t[0])
+            continue
+        for j, i in enumerate(idx):
+            rows[i] = g0[j * sp0.gd.shape[0]:(j + 1) * sp0.gd.shape[0]]
+    if failure is not None:
+        raise failure[1]
+    gd_rows = [r for r in rows if r is not None]
+    classes = [[iso_8608.class_from_gd_n0(float(v)) for v in r] for r in gd_rows]
+    shapes = {r.shape for r in gd_rows}
+    gd = np.array(gd_rows) if len(shapes) <= 1 else np.array(gd_rows + [None], dtype=object)[:-1]
+    return classes, gd
+
+
+class _ZeroBand(Exception):
+    def __init__(self, row: int) -> None:
+        self.row = row
+
+
+def _w2_plan(n: np.ndarray, band: tuple[float, float], fraction: int, dof_bin: float) -> Any:
+    """The ``w = 2`` fit of :func:`_fit_bands` on one grid, as a function of the PSD rows
+    ``(k, f)`` -> ``Gd(n0)`` ``(k,)``, with the same arithmetic (so the same bits)."""
+    mask = (n >= band[0]) & (n <= band[1])
+    centres = band_centres(*band, fraction=fraction)
+    half = 2.0 ** (0.5 / fraction)
+    groups = []
+    for c in centres:
+        m = mask & (n >= c / half) & (n < c * half) & (n > 0)
+        if m.any():
+            groups.append(m)
+    if len(groups) < 2:
+        raise AnalysisError(
+            f"too few bands for an ISO 8608 fit in {band[0]:.3g} … {band[1]:.3g} cycles/m"
+        )
+    bins = np.array([m.sum() for m in groups], dtype=float)
+    bias, wt = _log_bias_and_weight(dof_bin * bins / _HANN_ENBW)
+    w = iso_8608.W_CLASSIFICATION
+    ml = np.log([np.exp(-w * ln).sum() / ln.size
+                 for ln in (np.log(n[m] / iso_8608.N0) for m in groups)])
+    wsum = wt.sum()
+
+    def fit(g: np.ndarray) -> np.ndarray:
+        # each row's band as a contiguous run (summed pairwise, as g[m].mean() of one row)
+        obs = np.stack([np.ascontiguousarray(g[:, m]).mean(axis=1) for m in groups], axis=1)
+        bad = np.flatnonzero(np.any(obs <= 0, axis=1))
+        if bad.size:
+            raise _ZeroBand(int(bad[0]))
+        y = np.log(obs) - bias
+        return np.exp(np.sum(wt * (y - ml), axis=1) / wsum)
+
+    return fit
 
 
 @dataclass(frozen=True, eq=False)
