@@ -214,24 +214,39 @@ def test_locate_flags_the_papers_undulation(tmp_path: Path) -> None:
 
 
 def test_response_rows_match_the_response_module(reference: Path) -> None:
+    """Every response row of a file is, bit for bit, the library's response and comfort
+    of that segment's own PSD (one ``response`` call for all speeds, as documented)."""
     resp = read_dataset(reference / "response")
-    if resp.num_rows == 0:
-        pytest.skip("roadvib.response.spectral not available")
+    assert resp.num_rows > 0, "the response table is empty"
     from roadvib.response import spectral as rmod
-    from roadvib.road.spectrum import psd
+    from roadvib.response.comfort import spectral_comfort
+    from roadvib.road.spectrum import classify, psd
+    from roadvib.vehicle.library import load_vehicle
 
-    row = resp.slice(0, 1).to_pylist()[0]
-    prof = read_profile(row["file"]).crop(row["start_m"], row["end_m"])
-    sp = psd(prof, longest_wavelength=100.0, shortest_wavelength=0.1, tracks=[0, 1])
-    k = ("left", "right").index(row["track"])
-    speeds = load_config().speeds_m_s  # one call for all speeds, as the batch does
-    r = rmod.response(sp, speeds, vehicle=row["vehicle"], outputs=["heave_acceleration"],
-                      track=k, band=(0.01, 10.0))
-    iv = int(np.argmin(np.abs(np.array(speeds) * 3.6 - row["speed_km_per_h"])))
-    assert row["heave_acc_rms_m_per_s2"] == pytest.approx(float(r.rms[0, iv]), rel=1e-12)
-    seg = read_dataset(reference / "segments")
+    speeds = load_config().speeds_m_s
+    rows = [r for r in resp.to_pylist() if r["file"] == resp["file"][0].as_py()]
+    seg = [r for r in read_dataset(reference / "segments").to_pylist() if r["file"] == rows[0]["file"]]
+    model = load_vehicle(rows[0]["vehicle"])
+    prof = read_profile(rows[0]["file"])
+    for row in rows:
+        sp = psd(prof.crop(row["start_m"], row["end_m"]), longest_wavelength=100.0,
+                 shortest_wavelength=0.1, tracks=[0, 1])
+        k = ("left", "right").index(row["track"])
+        r = rmod.response(sp, speeds, vehicle=model, outputs=["heave_acceleration", "pitch_acceleration"],
+                          track=k, band=(0.01, 10.0), keep_psd=False)
+        iv = int(np.argmin(np.abs(np.array(speeds) * 3.6 - row["speed_km_per_h"])))
+        assert row["heave_acc_rms_m_per_s2"] == float(r.rms[0, iv])
+        assert row["pitch_acc_rms_rad_per_s2"] == float(r.rms[1, iv])
+        v = speeds[iv]
+        f = np.geomspace(v * r.band_cycles_per_m[0], v * r.band_cycles_per_m[1], 1200)
+        c = spectral_comfort(model, f, v, r.road.temporal_psd(f, v))
+        assert (row["aw_m_per_s2"], row["comfort_class"]) == (c["vibration_total_value_m_s2"], c["class"])
+        fit = list(classify(sp).values())[k]
+        s_row = seg[row["segment"]]
+        assert s_row[f"iso8608_gd_n0_{row['track']}_m3"] == fit.gd_n0_m3
+        assert s_row[f"iso8608_class_{row['track']}"] == fit.iso_class
     # 4 files x 3 segments x 2 tracks x 1 vehicle x 2 speeds
-    assert resp.num_rows == seg.num_rows * 2 * 2 == 48
+    assert resp.num_rows == 4 * len(seg) * 2 * 2 == 48
 
 
 def test_memory_is_bounded_by_the_chunk_not_the_file() -> None:
@@ -449,8 +464,9 @@ def test_pool_survives_a_dying_worker_process() -> None:
 
 def test_receptance_cache_gives_the_uncached_tables(survey: Path,
                                                     monkeypatch: pytest.MonkeyPatch) -> None:
-    """The per-file receptance cache solves once per vehicle and grid, and the tables are
-    bit-identical to a run that solves for every segment and track."""
+    """The receptance is solved once per vehicle and frequency grid of a file (the response
+    grid and one comfort grid per speed), not per segment and track; the memo of the
+    two-track path changes no bit of the tables."""
     import roadvib.batch.compute as comp
     from roadvib.vehicle.base import VehicleModel
 
@@ -471,7 +487,8 @@ def test_receptance_cache_gives_the_uncached_tables(survey: Path,
     assert cached.error is None and plain.error is None and cached.tables and plain.tables
     for name in ("segments", "response"):
         assert cached.tables[name].equals(plain.tables[name]), name
-    assert 0 < n_cached < len(calls) / 2  # 3 segments x 2 tracks, response and comfort
+    # 3 full segments of 100 m x 2 tracks share one grid: 1 response + 2 speeds of comfort
+    assert n_cached == len(calls) == 1 + len(load_config().speeds_m_s)
 
 
 def test_stage_timings_are_reported_per_file(survey: Path) -> None:

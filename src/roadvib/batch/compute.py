@@ -233,13 +233,11 @@ def _long_enough(a: float, b: float, config: BatchConfig) -> bool:
 
 def _iso8608(spectra: list[spec.SpatialSpectrum | None]) -> dict[str, Any]:
     """ISO 8608 class and Gd(n0) (w = 2, m³) of the left and right tracks of each spectrum
-    (:func:`roadvib.road.spectrum_iso.classify_many`)."""
-    from roadvib.road.spectrum_iso import classify_many
-
+    (:func:`roadvib.road.spectrum.classify_many`)."""
     cls: list[list[str | None]] = [[None] * len(spectra) for _ in range(2)]
     g0 = np.full((2, len(spectra)), np.nan)
     have = [j for j, sp in enumerate(spectra) if sp is not None]
-    classes, gd = classify_many([spectra[j] for j in have])  # type: ignore[misc]
+    classes, gd = spec.classify_many([spectra[j] for j in have])  # type: ignore[misc]
     for i, j in enumerate(have):
         for k, (c, g) in enumerate(zip(classes[i], gd[i], strict=True)):
             cls[k][j] = c
@@ -303,9 +301,9 @@ class _Grid:
                 pairs.append((j, k, *slots[dx, cross], 1.0 if j == k else 2.0))
         nf, no = Y.shape[-3], Y.shape[-2]
         self.n_blocks = max(max(r, i) for _, _, r, i, _ in pairs) + 1
-        self.trig = [(r, i, None if i < 0 else np.cos(w[:, None] * dx / v[None, :]),
-                      None if i < 0 else np.sin(w[:, None] * dx / v[None, :]))
-                     for (dx, _), (r, i) in slots.items()]
+        self.plain = [r for (r, i) in slots.values() if i < 0]
+        self.trig = [(r, i, np.cos(w[:, None] * dx / v[None, :]), np.sin(w[:, None] * dx / v[None, :]))
+                     for (dx, _), (r, i) in slots.items() if i >= 0]
         Yb = np.ascontiguousarray(Y, dtype=complex).reshape(-1, nf, no, m)
         self.P = np.zeros((Yb.shape[0] * no, self.n_blocks * nf))
         pj, pk, pr, pi_, pf = (np.array(c) for c in zip(*pairs, strict=True))
@@ -320,12 +318,11 @@ class _Grid:
         W = np.broadcast_to(np.asarray(S * self.wq, dtype=float), (v.size, f.size))
         blocks = np.empty((self.n_blocks, f.size, v.size))
         Wt = W.T
+        for r in self.plain:
+            blocks[r] = Wt
         for r, i, c, s in self.trig:
-            if i < 0:
-                blocks[r] = Wt
-            else:
-                np.multiply(Wt, c, out=blocks[r])
-                np.multiply(Wt, s, out=blocks[i])
+            np.multiply(Wt, c, out=blocks[r])
+            np.multiply(Wt, s, out=blocks[i])
         ms = (self.P @ blocks.reshape(self.n_blocks * f.size, v.size)).reshape(self.no, v.size)
         return np.sqrt(np.maximum(ms, 0.0))
 

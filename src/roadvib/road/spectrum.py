@@ -62,6 +62,7 @@ from roadvib.road.spectrum_iso import (
     band_average,
     band_centres,
     classify,
+    classify_many,
     classify_segments,
     fit_iso8608,
 )
@@ -75,6 +76,7 @@ __all__ = [
     "band_average",
     "band_centres",
     "classify",
+    "classify_many",
     "classify_segments",
     "fit_iso8608",
     "peaks",

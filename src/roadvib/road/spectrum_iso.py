@@ -270,7 +270,7 @@ def classify(spectrum: SpatialSpectrum, **options: object) -> dict[str, ISO8608F
 
 
 def classify_many(spectra: Sequence[SpatialSpectrum], *, fraction: int = 3
-                  ) -> tuple[list[list[str]], np.ndarray]:
+                  ) -> tuple[list[list[str]], list[np.ndarray]]:
     """ISO 8608 class and ``Gd(n0)`` with ``w = 2`` of every track of many spectra, batched.
 
     The same numbers as ``[classify(sp) for sp in spectra]`` (their ``iso_class`` and
@@ -291,9 +291,8 @@ def classify_many(spectra: Sequence[SpatialSpectrum], *, fraction: int = 3
     -------
     classes : list of list of str
         ``classes[i][t]``: class letter of spectrum ``i``, track ``t``.
-    gd_n0 : numpy.ndarray
-        ``gd_n0[i][t]``: ``Gd(n0)`` (w = 2), m³ (an object array when the spectra have
-        different numbers of tracks, else ``(n_spectra, n_tracks)``).
+    gd_n0 : list of numpy.ndarray
+        ``gd_n0[i][t]``: ``Gd(n0)`` (w = 2), m³, of spectrum ``i``, track ``t``.
     """
     rows: list[np.ndarray | None] = [None] * len(spectra)
     groups: dict[tuple[Any, ...], list[int]] = {}
@@ -313,8 +312,8 @@ def classify_many(spectra: Sequence[SpatialSpectrum], *, fraction: int = 3
             g0 = plan(g)
         except _ZeroBand as zb:
             first = idx[zb.row // sp0.gd.shape[0]]
-            exc = AnalysisError("the PSD is zero in a band; cannot fit ISO 8608 (flat profile?)")
-            failure = min(failure or (first, exc), (first, exc), key=lambda t: t[0])
+            zero = AnalysisError("the PSD is zero in a band; cannot fit ISO 8608 (flat profile?)")
+            failure = min(failure or (first, zero), (first, zero), key=lambda t: t[0])
             continue
         for j, i in enumerate(idx):
             rows[i] = g0[j * sp0.gd.shape[0]:(j + 1) * sp0.gd.shape[0]]
@@ -322,9 +321,7 @@ def classify_many(spectra: Sequence[SpatialSpectrum], *, fraction: int = 3
         raise failure[1]
     gd_rows = [r for r in rows if r is not None]
     classes = [[iso_8608.class_from_gd_n0(float(v)) for v in r] for r in gd_rows]
-    shapes = {r.shape for r in gd_rows}
-    gd = np.array(gd_rows) if len(shapes) <= 1 else np.array(gd_rows + [None], dtype=object)[:-1]
-    return classes, gd
+    return classes, gd_rows
 
 
 class _ZeroBand(Exception):
