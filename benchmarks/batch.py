@@ -14,7 +14,13 @@ The 1-worker pool runs in the driver process (as ``--workers 1`` does); the 2-wo
 starts its processes inside the timing (as every ``roadvib batch`` run does).
 
 Prints files/s, the Dask overhead versus the pool with the same number of workers
-(target: within 20 %), and the extrapolation to a 10,000 km network at 1 km per file.
+(target: within 15 %), the 2-worker rate against the target of 60 files/s, the worker time
+per file against reading and parsing alone (target: within 3x), and two extrapolations at
+1 km per file (linear scaling assumed): a 10,000 km network on this 2-core machine at the
+best measured 2-worker rate, and a 100,000 km national network on a 32-worker cluster at
+the measured per-worker rate (the Dask 2-worker rate per worker; the pool's without Dask).
+Dask runs a few files per task (:func:`roadvib.batch.runner.dask_files_per_task`) and
+sends the configuration to the workers once.
 
 The cluster's workers use the settings docs/batch.md recommends for roadvib
 (:data:`DASK_WORKER_SETTINGS`): dask's defaults sample every worker's stack every 10 ms
@@ -60,6 +66,11 @@ DASK_WORKER_SETTINGS = {
 DX = 0.025
 LENGTH = 1000.0
 NETWORK_KM = 10_000.0
+NATIONAL_KM = 100_000.0
+CLUSTER_WORKERS = 32
+TARGET_FILES_PER_S = 60.0
+TARGET_DASK_OVERHEAD = 0.15
+TARGET_READ_RATIO = 3.0
 
 
 def _write_one(args: tuple[int, str]) -> str:
@@ -116,8 +127,10 @@ def stage_breakdown(timings: list[dict[str, float]], wall_s: float, workers: int
     return "\n".join(lines)
 
 
-def timed(label: str, inputs: list, out: Path, n_workers: int, **kw: object) -> float:
-    """Run the batch, print files/s and the stage breakdown; return files/s."""
+def timed(label: str, inputs: list, out: Path, n_workers: int, **kw: object
+          ) -> tuple[float, list[dict[str, float]], float]:
+    """Run the batch, print files/s and the stage breakdown; return files/s, the per-file
+    timings and the wall time (s)."""
     shutil.rmtree(out, ignore_errors=True)
     timings: list[dict[str, float]] = []
 
@@ -132,7 +145,50 @@ def timed(label: str, inputs: list, out: Path, n_workers: int, **kw: object) -> 
     rate = rep.n_done / dt
     print(f"{label:<28} {rep.n_done:5d} files  {dt:8.1f} s  {rate:7.2f} files/s", flush=True)
     print(stage_breakdown(timings, dt, n_workers), flush=True)
-    return rate
+    return rate, timings, dt
+
+
+def summary(rates: dict[tuple[str, int], float],
+            runs: dict[tuple[str, int], tuple[list[dict[str, float]], float]]) -> str:
+    """The verdicts against the targets and the two network extrapolations.
+
+    Parameters
+    ----------
+    rates
+        files/s per ``(executor, workers)``.
+    runs
+        Per-file timings and wall time (s) of each run.
+    """
+    lines = []
+    use_dask = ("dask", 2) in rates
+    for w in (1, 2) if use_dask else ():
+        over = rates["pool", w] / rates["dask", w] - 1.0
+        verdict = "within" if over <= TARGET_DASK_OVERHEAD else "OUTSIDE"
+        lines.append(f"{w} worker(s): dask overhead vs pool {100 * over:+.1f} % "
+                     f"({verdict} the {100 * TARGET_DASK_OVERHEAD:.0f} % target)")
+    lines.append(f"2-worker speed-up: pool {rates['pool', 2] / rates['pool', 1]:.2f}x"
+                 + (f", dask {rates['dask', 2] / rates['dask', 1]:.2f}x" if use_dask else ""))
+    best2 = max(r for (_, w), r in rates.items() if w == 2)
+    verdict = "meets" if best2 >= TARGET_FILES_PER_S else f"BELOW ({TARGET_FILES_PER_S / best2:.2f}x to go)"
+    lines.append(f"best 2-worker rate {best2:.2f} files/s: {verdict} the target of {TARGET_FILES_PER_S:.0f} files/s")
+    for key in (("pool", 1), ("pool", 2)):
+        tims, wall = runs[key]
+        read = sum(t.get("read", 0.0) for t in tims) / len(tims)
+        per_file = wall * key[1] / len(tims)
+        ratio = per_file / read if read > 0 else float("inf")
+        lines.append(f"{key[0]}, {key[1]} worker(s): {1e3 * per_file:.1f} ms of worker time per file = "
+                     f"{ratio:.2f}x reading and parsing it ({1e3 * read:.1f} ms; target <= "
+                     f"{TARGET_READ_RATIO:g}x: {'met' if ratio <= TARGET_READ_RATIO else 'NOT met'})")
+    minutes = NETWORK_KM / best2 / 60.0
+    lines.append(f"{NETWORK_KM:,.0f} km network (1 km files) on this 2-core machine at {best2:.2f} files/s: "
+                 f"{minutes:.1f} min")
+    per_worker = rates["dask", 2] / 2 if use_dask else rates["pool", 2] / 2
+    source = "dask, 2 workers" if use_dask else "pool, 2 workers"
+    national = NATIONAL_KM / (per_worker * CLUSTER_WORKERS) / 60.0
+    lines.append(f"{NATIONAL_KM:,.0f} km national network on a {CLUSTER_WORKERS}-worker cluster at "
+                 f"{per_worker:.2f} files/s per worker ({source}): {national:.1f} min "
+                 f"({NATIONAL_KM / per_worker / 3600.0:.1f} worker-hours; linear scaling assumed)")
+    return "\n".join(lines)
 
 
 def main(n_files: int = 500, use_dask: bool = True) -> None:
@@ -147,8 +203,10 @@ def main(n_files: int = 500, use_dask: bool = True) -> None:
         # warm the numba on-disk caches once, outside the timings
         run_batch(tasks[:1], tmp / "warm", load_config(), workers=1)
         rates: dict[tuple[str, int], float] = {}
+        runs: dict[tuple[str, int], tuple[list[dict[str, float]], float]] = {}
         for w in (1, 2):
-            rates["pool", w] = timed(f"local pool, {w} worker(s)", tasks, tmp / "out", w, workers=w)
+            rate, tims, dt = timed(f"local pool, {w} worker(s)", tasks, tmp / "out", w, workers=w)
+            rates["pool", w], runs["pool", w] = rate, (tims, dt)
             if not use_dask:
                 continue
             from distributed import LocalCluster
@@ -158,22 +216,11 @@ def main(n_files: int = 500, use_dask: bool = True) -> None:
                 # warm the workers (imports, numba caches), as a long-running cluster is
                 run_batch(tasks[: 2 * w], tmp / "warm", load_config(),
                           scheduler=cluster.scheduler_address)
-                rates["dask", w] = timed(f"dask LocalCluster, {w} worker(s)", tasks,
-                                         tmp / "out", w, scheduler=cluster.scheduler_address)
+                rate, tims, dt = timed(f"dask LocalCluster, {w} worker(s)", tasks,
+                                       tmp / "out", w, scheduler=cluster.scheduler_address)
+                rates["dask", w], runs["dask", w] = rate, (tims, dt)
         print()
-        for w in (1, 2) if use_dask else ():
-            over = rates["pool", w] / rates["dask", w] - 1.0
-            verdict = "within" if over <= 0.20 else "OUTSIDE"
-            print(f"{w} worker(s): dask overhead vs pool {100 * over:+.1f} % ({verdict} the 20 % target)")
-        best = max(rates.values())
-        per_worker = max(r for (_, w), r in rates.items() if w == 1)
-        print(f"2-worker speed-up: pool {rates['pool', 2] / rates['pool', 1]:.2f}x"
-              + (f", dask {rates['dask', 2] / rates['dask', 1]:.2f}x" if use_dask else ""))
-        hours = NETWORK_KM / best / 3600.0
-        print(f"10,000 km network (1 km files): {hours:.2f} h on this 2-core machine at "
-              f"{best:.2f} files/s; about {NETWORK_KM / per_worker / 3600.0:.1f} core-hours, "
-              f"i.e. {NETWORK_KM / per_worker / 3600.0 / 64:.2f} h on a 64-core dask cluster "
-              "(linear scaling assumed)")
+        print(summary(rates, runs))
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 

@@ -60,7 +60,7 @@ from roadvib.road.plausibility import check_iri_sampling
 from roadvib.vehicle import kernels
 from roadvib.vehicle.base import VehicleModel
 
-__all__ = ["FileResult", "compute_file", "segment_grid"]
+__all__ = ["FileResult", "compute_file", "compute_files", "segment_grid"]
 
 _LABEL_COLUMNS = [("file", pa.string()), ("route", pa.string()), ("direction", pa.string()),
                   ("date", pa.string())]
@@ -486,6 +486,12 @@ def compute_file(task: FileTask, config: BatchConfig) -> FileResult:
         result.tables = None
     result.stats["seconds"] = time.perf_counter() - t0
     return result
+
+
+def compute_files(tasks: list[FileTask], config: BatchConfig) -> list[FileResult]:
+    """:func:`compute_file` of each task, in order (one cluster task for several files, so
+    that the scheduling and transfer cost of a task is shared by them)."""
+    return [compute_file(t, config) for t in tasks]
 
 
 def _analyse(profile: Profile, config: BatchConfig, task: FileTask, result: FileResult

@@ -201,6 +201,8 @@ def run_dask(
 ) -> Iterator[R]:
     """``fn(item, *args)`` for every item on the cluster of ``client`` (see
     :func:`connect_dask`), yielding results in completion order; closes the client at the end.
+    ``args`` are scattered to every worker once (``client.scatter(..., broadcast=True)``)
+    and each task refers to them.
 
     Parameters
     ----------
@@ -221,6 +223,11 @@ def run_dask(
     try:
         limit = in_flight or max(8, 4 * sum(client.nthreads().values()))
         it = iter(items)
+        try:  # the shared arguments (the configuration) go to the workers once, not per task
+            args = tuple(client.scatter(a, broadcast=True, hash=False) for a in args)
+        except Exception as exc:
+            raise SchedulerLostError(f"lost the dask scheduler {client.scheduler.address}: "
+                                     f"{type(exc).__name__}: {exc}") from None
         pending: dict[Any, T] = {}
         lost_since: float | None = None
         woken = threading.Event()

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from roadvib.batch.compute import FileResult, compute_file
+from roadvib.batch.compute import FileResult, compute_file, compute_files
 from roadvib.batch.config import BatchConfig
 from roadvib.batch.executors import SchedulerLostError, connect_dask, run_tasks
 from roadvib.batch.inputs import FileTask, collect_inputs, input_identity
@@ -242,8 +242,7 @@ def _run_locked(tasks: list[FileTask], store: ResultStore, config: BatchConfig,
         todo.append(t)
     skipped: set[str] = set()
     try:
-        for res in run_tasks(compute_file, todo, workers=workers, client=client, args=(config,),
-                             on_error=_worker_failure, lost_after_s=lost_after_s):
+        for res in _results(todo, config, workers=workers, client=client, lost_after_s=lost_after_s):
             _record(res, store, report, summary, config.config_hash)
             skipped.update(res.skipped)
             report.seconds = time.perf_counter() - t0
@@ -264,6 +263,37 @@ def _run_locked(tasks: list[FileTask], store: ResultStore, config: BatchConfig,
         store.write_errors(report.errors)
         store.write_errors(report.warnings, name="warnings")
         store.write_summary([summary[t.path] for t in tasks if t.path in summary])
+
+
+#: Files per cluster task at most (a task costs the scheduler and the client a few ms, and
+#: its result one message; a few files per task share that, while enough tasks remain to
+#: balance the workers and to resume from).
+DASK_FILES_PER_TASK = 8
+
+
+def dask_files_per_task(n_files: int, n_threads: int) -> int:
+    """Files per cluster task: at most :data:`DASK_FILES_PER_TASK`, and at least 4 tasks per
+    worker thread when there are enough files."""
+    return max(1, min(DASK_FILES_PER_TASK, n_files // (4 * max(1, n_threads))))
+
+
+def _results(todo: list[FileTask], config: BatchConfig, *, workers: int | None, client: Any,
+             lost_after_s: float) -> Iterator[FileResult]:
+    """The results of ``todo`` in completion order: one file per pool task, or a few files
+    per cluster task (:func:`dask_files_per_task`; a task whose worker died fails its files)."""
+    if client is None:
+        yield from run_tasks(compute_file, todo, workers=workers, args=(config,),
+                             on_error=_worker_failure)
+        return
+    size = dask_files_per_task(len(todo), sum(client.nthreads().values()))
+    chunks = [todo[i:i + size] for i in range(0, len(todo), size)]
+
+    def failed(chunk: list[FileTask], exc: BaseException) -> list[FileResult]:
+        return [_worker_failure(t, exc) for t in chunk]
+
+    for batch in run_tasks(compute_files, chunks, client=client, args=(config,), on_error=failed,
+                           lost_after_s=lost_after_s):
+        yield from batch
 
 
 def _record(res: FileResult, store: ResultStore, report: BatchReport,
