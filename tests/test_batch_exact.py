@@ -107,5 +107,21 @@ def test_batch_response_grid_is_the_response_module(name: str) -> None:
             road = RoadSpectrum.from_spectrum(sp, track=k)
             grid = _Grid(model, outs, v, (0.01, 10.0), road.support)
             ref = response(sp, v, vehicle=model, outputs=outs, band=(0.01, 10.0), keep_psd=False, track=k)
-            assert _same(grid.rms(road), ref.rms)
+            assert _same(grid.rms(road.temporal_psd(grid.f[None, :], v[:, None])), ref.rms)
             assert (grid.n1e, grid.n2e) == ref.band_cycles_per_m
+
+
+def test_batch_tables_are_the_road_spectra() -> None:
+    from roadvib.batch.compute import _Tables
+
+    sps = spectrum.psd_many(_profiles([100.0, 100.0, 100.0]), longest_wavelength=100.0,
+                            shortest_wavelength=0.1)
+    tab = _Tables(sps[0].n, [sp.gd[k] for sp in sps for k in (0, 1)])
+    roads = [RoadSpectrum.from_spectrum(sp, track=k) for sp in sps for k in (0, 1)]
+    assert tab.support == roads[0].support
+    v = np.array([30 / 3.6, 130 / 3.6])
+    f = np.geomspace(0.05, 400.0, 3000)  # beyond the support at both ends
+    for got, ref in zip(tab.temporal_psd(f[None, :], v[:, None]), roads, strict=True):
+        assert _same(got, ref.temporal_psd(f[None, :], v[:, None]))
+    for got, ref in zip(tab.temporal_psd(f, v[1]), roads, strict=True):
+        assert _same(got, ref.temporal_psd(f, v[1]))

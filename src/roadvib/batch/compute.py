@@ -48,7 +48,7 @@ import pyarrow as pa
 
 from roadvib.batch.config import BatchConfig
 from roadvib.batch.inputs import FileTask, input_identity
-from roadvib.errors import AnalysisError, InputFileError, RoadvibError
+from roadvib.errors import AnalysisError, InputFileError, ParameterError, RoadvibError
 from roadvib.profile import Profile
 from roadvib.response import comfort as comfort_mod
 from roadvib.response import spectral as resp_mod
@@ -311,10 +311,10 @@ class _Grid:
                                pi_.astype(np.int64), pf.astype(float), self.P)
         self.no = no
 
-    def rms(self, road: RoadSpectrum) -> np.ndarray:
-        """RMS ``(o, V)`` on ``road`` (as ``response(...).rms``)."""
+    def rms(self, S: np.ndarray) -> np.ndarray:
+        """RMS ``(o, V)`` for the temporal road PSD ``S`` ``(V, f)`` on :attr:`f` (m²/Hz), as
+        ``response(...).rms``."""
         f, v = self.f, self.v
-        S = road.temporal_psd(f[None, :], v[:, None])  # (V, f)
         W = np.broadcast_to(np.asarray(S * self.wq, dtype=float), (v.size, f.size))
         blocks = np.empty((self.n_blocks, f.size, v.size))
         Wt = W.T
@@ -325,6 +325,40 @@ class _Grid:
             np.multiply(Wt, s, out=blocks[i])
         ms = (self.P @ blocks.reshape(self.n_blocks * f.size, v.size)).reshape(self.no, v.size)
         return np.sqrt(np.maximum(ms, 0.0))
+
+
+class _Tables:
+    """The PSD tables (``n > 0``) of many segment tracks on one spatial-frequency grid, as
+    :meth:`RoadSpectrum.from_spectrum` tabulates them (log-log interpolation), with
+    :meth:`RoadSpectrum.temporal_psd` of all of them at once: the log of the tables, the
+    query points and the masks once, one :func:`numpy.interp` per table (the same values)."""
+
+    tiny = 1e-300
+
+    def __init__(self, n: np.ndarray, rows: list[np.ndarray]) -> None:
+        keep = n > 0
+        self.n = n[keep]
+        g = np.stack([r[keep] for r in rows])
+        if self.n.size < 2 or np.any(np.diff(self.n) <= 0):
+            raise ParameterError("n", "need at least 2 increasing positive spatial frequencies")
+        if np.any(~np.isfinite(g)) or np.any(g < 0):
+            raise ParameterError("gd", "PSD values must be finite and >= 0")
+        self.g = g
+        self.support = (float(self.n[0]), float(self.n[-1]))
+        with np.errstate(divide="ignore"):
+            self.logg = np.log(np.maximum(g, self.tiny))
+            self.logn = np.log(self.n)
+
+    def temporal_psd(self, frequency_hz: np.ndarray, speed_m_s: float | np.ndarray) -> np.ndarray:
+        """``S(f; V) = Gd(f/V)/V`` of every table, m²/Hz, shape ``(tables, *broadcast(f, V))``."""
+        v = np.asarray(speed_m_s, dtype=float)
+        n_arr = np.asarray(frequency_hz, dtype=float) / v
+        lo, hi = self.support
+        with np.errstate(divide="ignore"):
+            xq = np.log(np.clip(n_arr, lo, hi))
+        out = np.exp(np.stack([np.interp(xq, self.logn, lg) for lg in self.logg]))
+        out = np.where((n_arr < lo) | (n_arr > hi), 0.0, out)
+        return np.where(out <= self.tiny * 10, 0.0, out) / v
 
 
 def _response(chunk: Profile, config: BatchConfig, models: dict[str, VehicleModel], seg0: int,
@@ -343,42 +377,58 @@ def _response(chunk: Profile, config: BatchConfig, models: dict[str, VehicleMode
                for label, model in models.items()}
     segs = [j for j, (a, b) in enumerate(zip(start, end, strict=True)) if _long_enough(a, b, config)]
     n_tracks = min(2, chunk.n_tracks)
-    # (segment, track, vehicle) -> (rms (o, V), band (n1, n2), road spectrum of the comfort)
-    res: dict[tuple[int, int, str], tuple[np.ndarray, tuple[float, float], RoadSpectrum]] = {}
+    # the segment tracks on each spatial-frequency grid, and their tables
+    members: dict[bytes, list[tuple[int, int]]] = {}
     for j in segs:
         sp = spectra[j]
         assert sp is not None
         for k in range(n_tracks):
-            for label, model in models.items():
-                outs = outputs[label]
-                groups = np.asarray(model.input_tracks(), dtype=int)
-                if np.any(groups != groups[0]):  # two tracks: the library's own path
-                    r = resp_mod.response(sp, speeds, vehicle=model, outputs=outs, band=band,
-                                          keep_psd=False, track=k)
-                    res[j, k, label] = (r.rms, r.band_cycles_per_m, r.road)
-                    continue
-                road = RoadSpectrum.from_spectrum(sp, track=k)
-                key = ("response", label, sp.n.tobytes())
-                if key not in grids:
-                    grids[key] = _Grid(model, outs, v, band, road.support)
-                g = grids[key]
-                rms = g.rms(road)
+            members.setdefault(sp.n.tobytes(), []).append((j, k))
+    tables = {key: _Tables(spectra[mem[0][0]].n, [spectra[j].gd[k] for j, k in mem])  # type: ignore[union-attr]
+              for key, mem in members.items()}
+    # (segment, track, vehicle) -> (rms (o, V), band (n1, n2)); the comfort's road PSD is
+    # the table's (one-track-group vehicles) or the response's own (two-track vehicles)
+    res: dict[tuple[int, int, str], tuple[np.ndarray, tuple[float, float]]] = {}
+    roads: dict[tuple[int, int, str], RoadSpectrum] = {}
+    for label, model in models.items():
+        outs = outputs[label]
+        groups = np.asarray(model.input_tracks(), dtype=int)
+        if np.any(groups != groups[0]):  # two tracks: the library's own path
+            for mem in members.values():
+                for j, k in mem:
+                    r = resp_mod.response(spectra[j], speeds, vehicle=model, outputs=outs,
+                                          band=band, keep_psd=False, track=k)
+                    res[j, k, label] = (r.rms, r.band_cycles_per_m)
+                    roads[j, k, label] = r.road
+            continue
+        for key, mem in members.items():
+            tab = tables[key]
+            gkey = ("response", label, key)
+            if gkey not in grids:
+                grids[gkey] = _Grid(model, outs, v, band, tab.support)
+            g = grids[gkey]
+            S = tab.temporal_psd(g.f[None, :], v[:, None])  # (rows, V, f)
+            for i, (j, k) in enumerate(mem):
+                rms = g.rms(S[i])
                 resp_mod.warn_if_wheel_lifts_off(outs, rms, speeds_m_s=v)
-                res[j, k, label] = (rms, (g.n1e, g.n2e), road)
+                res[j, k, label] = (rms, (g.n1e, g.n2e))
     tc = time.perf_counter()
     comfort: dict[tuple[int, int, str, int], tuple[float, str]] = {}
     for label, model in models.items():
         for iv, vv in enumerate(speeds):
-            by_grid: dict[tuple[float, float], list[tuple[int, int]]] = {}
-            for j in segs:
-                for k in range(n_tracks):
-                    by_grid.setdefault(res[j, k, label][1], []).append((j, k))
-            for (n1, n2), members in by_grid.items():
-                f = np.geomspace(vv * n1, vv * n2, COMFORT_POINTS)
-                psds = np.stack([res[j, k, label][2].temporal_psd(f, vv) for j, k in members])
-                a_v, classes = comfort_mod.spectral_comfort_rows(model, f, vv, psds)
-                for (j, k), a, c in zip(members, a_v, classes, strict=True):
-                    comfort[j, k, label, iv] = (float(a), c)
+            for key, mem in members.items():
+                by_band: dict[tuple[float, float], list[int]] = {}
+                for i, (j, k) in enumerate(mem):
+                    by_band.setdefault(res[j, k, label][1], []).append(i)
+                for (n1, n2), idx in by_band.items():
+                    f = np.geomspace(vv * n1, vv * n2, COMFORT_POINTS)
+                    if (mem[idx[0]][0], mem[idx[0]][1], label) in roads:
+                        psds = np.stack([roads[mem[i][0], mem[i][1], label].temporal_psd(f, vv) for i in idx])
+                    else:
+                        psds = tables[key].temporal_psd(f, vv)[idx]
+                    a_v, classes = comfort_mod.spectral_comfort_rows(model, f, vv, psds)
+                    for i, a, c in zip(idx, a_v, classes, strict=True):
+                        comfort[mem[i][0], mem[i][1], label, iv] = (float(a), c)
     timings["comfort"] = timings.get("comfort", 0.0) + time.perf_counter() - tc
     for j in segs:
         a, b = start[j], end[j]
