@@ -462,6 +462,22 @@ def test_pool_survives_a_dying_worker_process() -> None:
     assert len(out) == 5 and -3 in out and 49 in out and 36 in out
 
 
+
+def _blas_threads(_: int) -> str | None:
+    return os.environ.get("OPENBLAS_NUM_THREADS")
+
+
+def test_pool_workers_run_one_blas_thread(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Pool workers get one BLAS thread each (as dask's workers); the driver's own
+    environment is left as it was, and a value the user set is kept."""
+    from roadvib.batch.executors import run_local
+
+    monkeypatch.delenv("OPENBLAS_NUM_THREADS", raising=False)
+    assert list(run_local(_blas_threads, [1, 2, 3], workers=2)) == ["1", "1", "1"]
+    assert "OPENBLAS_NUM_THREADS" not in os.environ
+    monkeypatch.setenv("OPENBLAS_NUM_THREADS", "2")
+    assert list(run_local(_blas_threads, [1, 2], workers=2)) == ["2", "2"]
+
 def test_receptance_cache_gives_the_uncached_tables(survey: Path,
                                                     monkeypatch: pytest.MonkeyPatch) -> None:
     """The receptance is solved once per vehicle and frequency grid of a file (the response

@@ -17,6 +17,7 @@ import re
 import time
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
 from typing import Any, TypeVar
 
 from roadvib.errors import ParameterError, RoadvibError
@@ -67,6 +68,27 @@ def _die_with_parent(parent_pid: int) -> None:
     threading.Thread(target=watch, name="roadvib-parent-watch", daemon=True).start()
 
 
+#: Environment of the pool's worker processes: one thread per BLAS / OpenMP library, as
+#: dask's nanny gives its workers (``distributed.nanny.pre-spawn-environ``). Each worker is
+#: one process on one CPU; several BLAS threads per worker oversubscribe the CPUs, and
+#: OpenBLAS threads spin after every call, which slowed every stage of a file 1.5-4x with
+#: 2 workers on 2 cores (``benchmarks/batch.py``). A value the user set is kept.
+WORKER_ENVIRONMENT = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+
+
+@contextmanager
+def _worker_environment() -> Iterator[None]:
+    """Within the block, processes started get :data:`WORKER_ENVIRONMENT` (this process's
+    own libraries are loaded already: only its children see it)."""
+    added = {k: v for k, v in WORKER_ENVIRONMENT.items() if k not in os.environ}
+    os.environ.update(added)
+    try:
+        yield
+    finally:
+        for k in added:
+            os.environ.pop(k, None)
+
+
 def _kill_pool(pool: cf.ProcessPoolExecutor) -> None:
     """Cancel what is pending and kill the worker processes now (not after their tasks)."""
     pool.shutdown(wait=False, cancel_futures=True)
@@ -93,7 +115,8 @@ def run_local(
     (``KeyboardInterrupt``, ``SystemExit`` from SIGTERM), the workers are killed at once.
     When a task raises, or its worker process dies, ``on_error(item, exception)`` gives its
     result (without it the exception propagates); a dead worker breaks the pool, so every
-    task pending in it then fails too, and the remaining items go to a new pool.
+    task pending in it then fails too, and the remaining items go to a new pool. The
+    workers run with one BLAS/OpenMP thread each (:data:`WORKER_ENVIRONMENT`).
     """
     if workers < 1:
         raise ParameterError("--workers", f"must be >= 1, got {workers}")
@@ -101,6 +124,16 @@ def run_local(
         for item in items:
             yield fn(item, *args)
         return
+    with _worker_environment():  # the workers start as the first tasks are submitted
+        yield from _run_pool(fn, items, workers=workers, args=args, in_flight=in_flight,
+                             on_error=on_error)
+
+
+def _run_pool(
+    fn: Callable[..., R], items: Iterable[T], *, workers: int, args: tuple[Any, ...],
+    in_flight: int | None, on_error: Callable[[T, BaseException], R] | None,
+) -> Iterator[R]:
+    """The pool of :func:`run_local` (``workers >= 2``)."""
     limit = in_flight or 4 * workers
     ctx = multiprocessing.get_context("spawn")
 
