@@ -82,8 +82,6 @@ class FileResult:
         ``n_segments``, ``length_m``, ``seconds`` and summary figures.
     warnings
         Data warnings raised while reading or computing.
-    skipped
-        Analyses left out (none at present; kept in the report's layout).
     identity
         Size, modification time and content hash of the input as read
         (:func:`~roadvib.batch.inputs.input_identity`), recorded for ``--resume``.
@@ -99,7 +97,6 @@ class FileResult:
     error: dict[str, str] | None = None
     stats: dict[str, Any] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
-    skipped: list[str] = field(default_factory=list)
     identity: dict[str, Any] | None = None
     timings: dict[str, float] = field(default_factory=dict)
 

@@ -42,7 +42,8 @@ class BatchReport:
     config_hash
         Hash of the configuration recorded in the outputs.
     skipped_analyses
-        Analyses left out because their module is not available.
+        Always empty (every analysis is part of roadvib); kept for the layout of the CLI's
+        JSON (``analyses_not_available``).
     """
 
     n_files: int = 0
@@ -240,11 +241,9 @@ def _run_locked(tasks: list[FileTask], store: ResultStore, config: BatchConfig,
             report.warnings.append(_issue(t, "store", f"corrupt result {found.message}; recomputed"))
             store.remove_result(t)
         todo.append(t)
-    skipped: set[str] = set()
     try:
         for res in _results(todo, config, workers=workers, client=client, lost_after_s=lost_after_s):
             _record(res, store, report, summary, config.config_hash)
-            skipped.update(res.skipped)
             report.seconds = time.perf_counter() - t0
             if on_result:
                 on_result(res, report)
@@ -259,7 +258,6 @@ def _run_locked(tasks: list[FileTask], store: ResultStore, config: BatchConfig,
     finally:  # also when interrupted: the tables of what finished
         report.errors.sort(key=lambda e: e["file"])
         report.warnings.sort(key=lambda e: (e["file"], e["stage"], e["message"]))
-        report.skipped_analyses = sorted(skipped)
         store.write_errors(report.errors)
         store.write_errors(report.warnings, name="warnings")
         store.write_summary([summary[t.path] for t in tasks if t.path in summary])
