@@ -69,10 +69,9 @@ def _die_with_parent(parent_pid: int) -> None:
 
 
 #: Environment of the pool's worker processes: one thread per BLAS / OpenMP library, as
-#: dask's nanny gives its workers (``distributed.nanny.pre-spawn-environ``). Each worker is
-#: one process on one CPU; several BLAS threads per worker oversubscribe the CPUs, and
-#: OpenBLAS threads spin after every call, which slowed every stage of a file 1.5-4x with
-#: 2 workers on 2 cores (``benchmarks/batch.py``). A value the user set is kept.
+#: dask's nanny gives its workers (``distributed.nanny.pre-spawn-environ``): each worker is
+#: one process meant for one CPU, and the pool and a cluster then run a file the same way.
+#: A value the user set is kept.
 WORKER_ENVIRONMENT = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
 
 
