@@ -1,4 +1,5 @@
-"""The batched helpers of a batch give, bit for bit, the single-segment library calls."""
+"""The batched helpers of a batch give the single-segment library calls: bit for bit (spectra,
+ISO 8608 fits, one road on the response grid) or to round-off (many roads in one kernel call)."""
 
 from __future__ import annotations
 
@@ -79,9 +80,12 @@ def test_spectral_comfort_rows_is_spectral_comfort_of_each(name: str) -> None:
     rows = rng.uniform(0.5, 2.0, (4, f.size)) * 1e-5 * (f / f[0]) ** -2
     seats = (comfort.SeatPoint("driver", 0.4), comfort.SeatPoint("cg")) if name != "golden_car" else comfort.DEFAULT_SEATS
     a_v, classes = comfort.spectral_comfort_rows(model, f, v, rows, seats=seats)
+    assert a_v.shape == (rows.shape[0],) and len(classes) == rows.shape[0]
     for i in range(rows.shape[0]):
         ref = comfort.spectral_comfort(model, f, v, rows[i], seats=seats)
-        assert a_v[i] == ref["vibration_total_value_m_s2"] and classes[i] == ref["class"]
+        # all rows in one kernel call: its matrix product has more columns (round-off only)
+        assert a_v[i] == pytest.approx(ref.vibration_total_value_m_s2, rel=1e-13, abs=0)
+        assert classes[i] == ref.comfort_class
 
 
 def test_weighting_squared_is_the_magnitude_squared() -> None:
@@ -102,13 +106,18 @@ def test_batch_response_grid_is_the_response_module(name: str) -> None:
     v = np.array([40 / 3.6, 60 / 3.6, 120 / 3.6])
     sps = spectrum.psd_many(_profiles([100.0, 100.0, 60.0]), longest_wavelength=100.0,
                             shortest_wavelength=0.1)
-    for sp in sps:
-        for k in (0, 1):
-            road = RoadSpectrum.from_spectrum(sp, track=k)
-            grid = _Grid(model, outs, v, (0.01, 10.0), road.support)
-            ref = response(sp, v, vehicle=model, outputs=outs, band=(0.01, 10.0), keep_psd=False, track=k)
-            assert _same(grid.rms(road.temporal_psd(grid.f[None, :], v[:, None])), ref.rms)
-            assert (grid.n1e, grid.n2e) == ref.band_cycles_per_m
+    roads = [RoadSpectrum.from_psd(sp, track=k) for sp in sps for k in (0, 1)]
+    refs = [response(model, road, v, outputs=outs, band=(0.01, 10.0), keep_psd=False) for road in roads]
+    grid = _Grid(model, outs, v, (0.01, 10.0), roads[0].support)
+    assert all(road.support == roads[0].support for road in roads[:4])  # the 100 m segments
+    for road, ref in zip(roads, refs, strict=True):
+        one = _Grid(model, outs, v, (0.01, 10.0), road.support)
+        assert _same(one.rms(road.temporal_psd(one.f[None, :], v[:, None])), ref.rms)  # one road: same bits
+        assert (one.n1e, one.n2e) == ref.band_cycles_per_m
+    # the four 100 m segment tracks in one call: round-off of a wider matrix product only
+    many = grid.rms(np.stack([road.temporal_psd(grid.f[None, :], v[:, None]) for road in roads[:4]]))
+    assert many.shape == (4, len(outs), v.size)
+    np.testing.assert_allclose(many, np.stack([ref.rms for ref in refs[:4]]), rtol=1e-13, atol=0)
 
 
 def test_batch_tables_are_the_road_spectra() -> None:
@@ -117,7 +126,7 @@ def test_batch_tables_are_the_road_spectra() -> None:
     sps = spectrum.psd_many(_profiles([100.0, 100.0, 100.0]), longest_wavelength=100.0,
                             shortest_wavelength=0.1)
     tab = _Tables(sps[0].n, [sp.gd[k] for sp in sps for k in (0, 1)])
-    roads = [RoadSpectrum.from_spectrum(sp, track=k) for sp in sps for k in (0, 1)]
+    roads = [RoadSpectrum.from_psd(sp, track=k) for sp in sps for k in (0, 1)]
     assert tab.support == roads[0].support
     v = np.array([30 / 3.6, 130 / 3.6])
     f = np.geomspace(0.05, 400.0, 3000)  # beyond the support at both ends

@@ -22,14 +22,16 @@ settle outside the segments they report on. Nothing but the small result tables 
 the worker.
 
 Per file, everything that depends only on the vehicle, the speeds and a segment's
-frequency grid (the receptance, the quadrature weights, the delay phases, the pair
-products of the receptances, the ISO 2631-1 weightings, the ISO 8608 band masks) is
-computed once and reused for every segment and track; the segments' spectra, their
-ISO 8608 fits, response and comfort values are then evaluated together, with the same
-arithmetic per segment as the single-segment library calls (the tables are bit for bit
-those of :func:`roadvib.road.spectrum.psd`, :func:`roadvib.road.spectrum.classify`,
-:func:`roadvib.response.spectral.response` and
-:func:`roadvib.response.comfort.spectral_comfort` per segment).
+frequency grid (the receptance, the response's frequency grid and band, the ISO 2631-1
+weightings, the ISO 8608 band masks) is computed once and reused for every segment and
+track; the segments' spectra, their ISO 8608 fits, response and comfort values are then
+evaluated together. The spectra and ISO 8608 fits are bit for bit those of
+:func:`roadvib.road.spectrum.psd` and :func:`roadvib.road.spectrum.classify` per segment;
+the response RMS and comfort go through the one power kernel
+(:func:`roadvib.response.power.band_rms`) with the PSDs of all segment tracks of a grid in
+one call (``road_axes=1``), the path of :func:`roadvib.response.spectral.response` and
+:func:`roadvib.response.comfort.spectral_comfort` per segment, equal to them to round-off
+(one matrix product with more columns: ~1e-15 relative).
 """
 
 from __future__ import annotations
@@ -52,13 +54,14 @@ from roadvib.errors import AnalysisError, InputFileError, ParameterError, Roadvi
 from roadvib.profile import Profile
 from roadvib.response import comfort as comfort_mod
 from roadvib.response import spectral as resp_mod
+from roadvib.response.power import band_rms
 from roadvib.road import ride_quality as ride_mod
 from roadvib.road import roughness as rough
 from roadvib.road import spectrum as spec
 from roadvib.road.input_spectrum import RoadSpectrum, check_band
 from roadvib.road.plausibility import check_iri_sampling
-from roadvib.vehicle import kernels
 from roadvib.vehicle.base import VehicleModel
+from roadvib.vehicle.frf import FRF
 
 __all__ = ["FileResult", "compute_file", "compute_files", "segment_grid"]
 
@@ -257,11 +260,10 @@ COMFORT_POINTS = 1200
 
 class _Grid:
     """What :func:`roadvib.response.spectral.response` computes from the vehicle, the speeds
-    and a spectrum's frequency grid alone, for a one-track-group vehicle: the band, the
-    frequency grid and its clipped trapezoid weights, the receptance, the delay-phase
-    blocks and the pair products of :func:`roadvib.vehicle.kernels.weighted_power`, so that
-    per segment only ``Σ P · (S w cos, S w sin)`` remains (one product of the same shapes as
-    in ``weighted_power``: the same bits)."""
+    and a spectrum's frequency grid alone, once per file, vehicle and grid: the band clipped
+    to the road PSD's support, the frequency grid and the vehicle's FRF on it; :meth:`rms`
+    evaluates the road PSDs of many segment tracks in one call of the power kernel
+    (:func:`roadvib.response.power.band_rms` with ``road_axes=1``)."""
 
     def __init__(self, model: VehicleModel, outs: list[str], v: np.ndarray,
                  band: tuple[float, float], support: tuple[float, float]) -> None:
@@ -277,51 +279,13 @@ class _Grid:
         npts = int(np.ceil(np.log10(f_hi / f_lo) * ppd)) + 1
         f = np.geomspace(f_lo, f_hi, max(npts, 3))
         self.f, self.v = f, v
-        self.wq = resp_mod.clipped_trapezoid_weights(f, v * self.n1e, v * self.n2e)  # (V, f)
-        Y = model.output_receptance(f, outs)  # (f, o, m)
-        w = 2 * np.pi * f
-        x = np.asarray(model.input_offsets_m(), dtype=float)
-        groups = np.asarray(model.input_tracks(), dtype=int)
-        # the block layout of kernels.weighted_power (weights only: one track group)
-        slots: dict[tuple[float, bool], tuple[int, int]] = {}
-        pairs = []
-        m = x.size
-        for j in range(m):
-            for k in range(j, m):
-                cross = bool(groups[j] != groups[k])
-                if cross:
-                    continue
-                dx = float(x[j] - x[k])
-                if (dx, cross) not in slots:
-                    n_used = 2 * len(slots) - sum(1 for d, _ in slots if d == 0.0)
-                    slots[dx, cross] = (n_used, -1 if dx == 0.0 else n_used + 1)
-                pairs.append((j, k, *slots[dx, cross], 1.0 if j == k else 2.0))
-        nf, no = Y.shape[-3], Y.shape[-2]
-        self.n_blocks = max(max(r, i) for _, _, r, i, _ in pairs) + 1
-        self.plain = [r for (r, i) in slots.values() if i < 0]
-        self.trig = [(r, i, np.cos(w[:, None] * dx / v[None, :]), np.sin(w[:, None] * dx / v[None, :]))
-                     for (dx, _), (r, i) in slots.items() if i >= 0]
-        Yb = np.ascontiguousarray(Y, dtype=complex).reshape(-1, nf, no, m)
-        self.P = np.zeros((Yb.shape[0] * no, self.n_blocks * nf))
-        pj, pk, pr, pi_, pf = (np.array(c) for c in zip(*pairs, strict=True))
-        kernels._pair_products(Yb, pj.astype(np.int64), pk.astype(np.int64), pr.astype(np.int64),
-                               pi_.astype(np.int64), pf.astype(float), self.P)
-        self.no = no
+        self.band_hz = (v * self.n1e, v * self.n2e)
+        self.frf = FRF.from_model(model, f, v, outs)
 
     def rms(self, S: np.ndarray) -> np.ndarray:
         """RMS ``(o, V)`` for the temporal road PSD ``S`` ``(V, f)`` on :attr:`f` (m²/Hz), as
-        ``response(...).rms``."""
-        f, v = self.f, self.v
-        W = np.broadcast_to(np.asarray(S * self.wq, dtype=float), (v.size, f.size))
-        blocks = np.empty((self.n_blocks, f.size, v.size))
-        Wt = W.T
-        for r in self.plain:
-            blocks[r] = Wt
-        for r, i, c, s in self.trig:
-            np.multiply(Wt, c, out=blocks[r])
-            np.multiply(Wt, s, out=blocks[i])
-        ms = (self.P @ blocks.reshape(self.n_blocks * f.size, v.size)).reshape(self.no, v.size)
-        return np.sqrt(np.maximum(ms, 0.0))
+        ``response(...).rms``; ``(R, o, V)`` for the PSDs of ``R`` roads ``(R, V, f)``."""
+        return band_rms(self.frf, S, self.band_hz, road_axes=np.ndim(S) - 2)
 
 
 class _Tables:
@@ -404,11 +368,10 @@ def _response(chunk: Profile, config: BatchConfig, models: dict[str, VehicleMode
             if gkey not in grids:
                 grids[gkey] = _Grid(model, outs, v, band, tab.support)
             g = grids[gkey]
-            S = tab.temporal_psd(g.f[None, :], v[:, None])  # (rows, V, f)
+            rms_all = g.rms(tab.temporal_psd(g.f[None, :], v[:, None]))  # (rows, V, f) -> (rows, o, V)
             for i, (j, k) in enumerate(mem):
-                rms = g.rms(S[i])
-                resp_mod.warn_if_wheel_lifts_off(outs, rms, speeds_m_s=v)
-                res[j, k, label] = (rms, (g.n1e, g.n2e))
+                resp_mod.warn_if_wheel_lifts_off(outs, rms_all[i], speeds_m_s=v)
+                res[j, k, label] = (rms_all[i], (g.n1e, g.n2e))
     tc = time.perf_counter()
     comfort: dict[tuple[int, int, str, int], tuple[float, str]] = {}
     for label, model in models.items():

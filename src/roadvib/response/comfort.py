@@ -550,10 +550,12 @@ def spectral_comfort_rows(
 ) -> tuple[np.ndarray, list[str]]:
     """Comfort value ``a_v`` and class of the reference seat for many road PSDs on one grid.
 
-    The same numbers, bit for bit, as ``spectral_comfort(model, f, V, psd)`` for each row
-    ``psd`` of ``temporal_psds`` (its ``vibration_total_value_m_s2`` and ``class``), but the
-    seat FRFs, their power and the weightings are computed once for all rows (a batch:
-    every segment of a file on the same grid).
+    The path of :func:`spectral_comfort` (the seat FRF :meth:`~roadvib.vehicle.frf.FRF.combine`
+    and :func:`roadvib.response.power.band_rms` per seat axis) with all rows in one call of
+    the kernel per axis (``road_axes=1``): the seat FRFs and the weightings are formed once
+    for all rows (a batch: every segment of a file on the same grid). Per row the value is
+    ``spectral_comfort(model, f, V, psd, seats=seats).vibration_total_value_m_s2`` to
+    round-off (the kernel's matrix product has more columns).
 
     Parameters
     ----------
@@ -572,7 +574,7 @@ def spectral_comfort_rows(
     Returns
     -------
     a_v : numpy.ndarray
-        Vibration total value of the reference seat per row, m/s².
+        Vibration total value of the reference seat per row, m/s², ``(rows,)``.
     classes : list of str
         Its ISO 2631-1 Annex C label per row.
     """
@@ -582,27 +584,13 @@ def spectral_comfort_rows(
         raise ParameterError("temporal_psds", f"PSDs of shape {S.shape} do not match {f.size} frequencies")
     if not seats:
         raise ParameterError("seats", "at least one seat point is needed")
-    seat = seats[0]
-    outs = seat_outputs(model, seats)
-    Y = model.output_receptance(f, outs)  # (f, o, m)
-    offs = np.asarray(model.input_offsets_m(), dtype=float)
-    tracks = np.asarray(model.input_tracks(), dtype=int)
-    ph = np.exp(-2j * np.pi * f[:, None] * offs[None, :] / float(speed_m_s))  # (f, m)
-    d = np.diff(f)
-    axes: dict[str, np.ndarray] = {}
-    for axis, comb in seat_axes(model, seat).items():
-        h = np.zeros((f.size, offs.size), dtype=complex)
-        for o, c in comb.items():
-            h += c * Y[:, outs.index(o), :]
-        h *= ph
-        g = np.zeros_like(f)
-        for t in np.unique(tracks):
-            g += np.abs(h[:, tracks == t].sum(axis=1)) ** 2
-        y = weighting_squared(f, AXIS_WEIGHTING[axis]) * (g * S)  # as weighted_rms_from_psd
-        ms = (d * (y[:, 1:] + y[:, :-1]) / 2.0).sum(axis=-1)  # np.trapezoid, per row
-        axes[axis] = np.array([float(np.sqrt(max(float(m), 0.0))) for m in ms])
-    a_v = np.array([vibration_total_value({a: float(v[i]) for a, v in axes.items()})
-                    for i in range(S.shape[0])])
+    frf = FRF.from_model(model, f, np.array([float(speed_m_s)]), seat_outputs(model, seats))
+    axes = seat_axes(model, seats[0])
+    seat_frf = frf.combine(axes)
+    a_w = {axis: band_rms(seat_frf.select([axis]), S, weighting=weighting_squared(f, AXIS_WEIGHTING[axis]),
+                          road_axes=1)[:, 0, 0]
+           for axis in axes}  # (rows,) per axis
+    a_v = np.array([vibration_total_value({a: float(v[i]) for a, v in a_w.items()}) for i in range(S.shape[0])])
     return a_v, [comfort_class(float(a)) for a in a_v]
 
 

@@ -71,30 +71,38 @@ def clipped_trapezoid_weights(f: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> 
     return w
 
 
-def _road_input(frf: FRF, road_csd: np.ndarray) -> tuple[np.ndarray | None, np.ndarray | None]:
-    """``(S, None)`` with a PSD ``(V, f)`` or ``(None, C)`` with a track cross-spectral
-    matrix ``(g, g, V, f)`` (``g`` the FRF's tracks), checked against the FRF's grid."""
+def _road_input(frf: FRF, road_csd: np.ndarray, road_axes: int
+                ) -> tuple[tuple[int, ...], np.ndarray | None, np.ndarray | None]:
+    """``(R, S, None)`` with a PSD ``(*R, V, f)`` or ``(R, None, C)`` with a track
+    cross-spectral matrix ``(*R, g, g, V, f)`` (``g`` the FRF's tracks, ``V`` possibly 1),
+    checked against the FRF's grid; ``R`` the shape of the ``road_axes`` leading road axes."""
     a = np.asarray(road_csd)
+    if isinstance(road_axes, bool) or not isinstance(road_axes, (int, np.integer)) \
+            or not 0 <= road_axes < max(a.ndim, 1):
+        raise ParameterError("road_axes", f"need 0 <= road_axes < {a.ndim} (the input's dimensions), "
+                             f"got {road_axes!r}")
+    roads, one = a.shape[:road_axes], a.shape[road_axes:]  # one road's input
     nf, nv, g = frf.frequency_hz.size, frf.speeds_m_s.size, frf.n_tracks
-    if a.ndim in (1, 2):
+    shape = f"{a.shape}" if not road_axes else f"{one} (after {road_axes} road axes)"
+    if len(one) in (1, 2):
         if np.iscomplexobj(a):
             raise ParameterError("road_csd", "a road PSD must be real (give a (g, g, …) matrix for cross-spectra)")
-        S = a[None, :] if a.ndim == 1 else a
-        if S.shape[-1] != nf or S.shape[0] not in (1, nv):
-            raise ParameterError("road_csd", f"PSD of shape {a.shape} does not match {nv} speed(s) x {nf} frequencies")
-        return np.asarray(S, dtype=float), None
-    if a.ndim in (3, 4) and a.shape[0] == a.shape[1]:
-        C = a[:, :, None, :] if a.ndim == 3 else a
-        if C.shape[0] < g:
-            raise ParameterError("road_csd", f"cross-spectral matrix of {C.shape[0]} track(s) for a vehicle on {g}")
-        if C.shape[-1] != nf or C.shape[2] not in (1, nv):
-            raise ParameterError("road_csd", f"matrix of shape {a.shape} does not match {nv} speed(s) x {nf} frequencies")
-        return None, C[:g, :g]
-    raise ParameterError("road_csd", f"need a PSD (f,), (V, f) or a track matrix (g, g, [V,] f), got shape {a.shape}")
+        if one[-1] != nf or (len(one) == 2 and one[0] not in (1, nv)):
+            raise ParameterError("road_csd", f"PSD of shape {shape} does not match {nv} speed(s) x {nf} frequencies")
+        S = a.reshape(*roads, 1, nf) if len(one) == 1 else a
+        return roads, np.asarray(S, dtype=float), None
+    if len(one) in (3, 4) and one[0] == one[1]:
+        if one[0] < g:
+            raise ParameterError("road_csd", f"cross-spectral matrix of {one[0]} track(s) for a vehicle on {g}")
+        if one[-1] != nf or (len(one) == 4 and one[2] not in (1, nv)):
+            raise ParameterError("road_csd", f"matrix of shape {shape} does not match {nv} speed(s) x {nf} frequencies")
+        C = a.reshape(*roads, *one[:2], 1, nf) if len(one) == 3 else a
+        return roads, None, C[..., :g, :g, :, :]
+    raise ParameterError("road_csd", f"need a PSD (f,), (V, f) or a track matrix (g, g, [V,] f), got shape {shape}")
 
 
-def output_spectra(frf: FRF, road_csd: np.ndarray) -> np.ndarray:
-    """One-sided PSD of each output of a vehicle on a road.
+def output_spectra(frf: FRF, road_csd: np.ndarray, *, road_axes: int = 0) -> np.ndarray:
+    """One-sided PSD of each output of a vehicle on a road (or on many roads at once).
 
     Parameters
     ----------
@@ -105,12 +113,18 @@ def output_spectra(frf: FRF, road_csd: np.ndarray) -> np.ndarray:
     road_csd
         Road input at the FRF's frequencies, m²/Hz (module notes): a PSD ``S`` ``(f,)`` or
         ``(V, f)`` (tracks uncorrelated), or the complex track cross-spectral matrix
-        ``S_ab`` ``(g, g, f)`` or ``(g, g, V, f)``.
+        ``S_ab`` ``(g, g, f)`` or ``(g, g, V, f)``; with ``road_axes = k``, ``k`` leading
+        axes ``R`` of independent roads before one of these, e.g. ``(R, f)`` or
+        ``(R, V, f)`` (the PSDs of the segments of a file).
+    road_axes
+        Number of leading road axes of ``road_csd`` (default 0: one road). Explicit because
+        a shape alone cannot tell ``(R, f)`` from ``(V, f)``, or ``(R, V, f)`` from
+        ``(g, g, f)``.
 
     Returns
     -------
     numpy.ndarray
-        ``G_y(f; V)`` ``(..., o, V, f)``, in (output unit)²/Hz.
+        ``G_y(f; V)`` ``(*R, ..., o, V, f)``, in (output unit)²/Hz.
 
     Notes
     -----
@@ -123,18 +137,25 @@ def output_spectra(frf: FRF, road_csd: np.ndarray) -> np.ndarray:
     the per-input double sum ``Σ_j Σ_k H_j S_{t_j t_k} H_k*`` grouped by track (inputs on one
     track see the same road, delayed); for a PSD ``G_y = Σ_a |H_a|² S``. docs/method.md §3.
     """
-    S, C = _road_input(frf, road_csd)
+    roads, S, C = _road_input(frf, road_csd, road_axes)
     H = frf.by_track  # (g, ..., o, V, f)
-    out = np.zeros(H.shape[1:])
+    ones = (1,) * (H.ndim - 3)  # the FRF's parameter-set and output axes
+
+    def per_road(a: np.ndarray) -> np.ndarray:
+        """``(*R, V|1, f)`` → ``(*R, 1, …, 1, V|1, f)``, against ``(..., o, V, f)``."""
+        return a.reshape(*roads, *ones, *a.shape[-2:])
+
     if C is None:
         assert S is not None
+        out = np.zeros(H.shape[1:])
         for a in range(H.shape[0]):
             out += H[a].real**2 + H[a].imag**2
-        return out * S
+        return out * per_road(S)
+    out = np.zeros((*roads, *H.shape[1:]))
     for a in range(H.shape[0]):
-        out += (H[a].real**2 + H[a].imag**2) * C[a, a].real
+        out += (H[a].real**2 + H[a].imag**2) * per_road(C[..., a, a, :, :].real)
         for b in range(a + 1, H.shape[0]):
-            out += 2 * (H[a] * np.conj(H[b]) * C[a, b]).real
+            out += 2 * (H[a] * np.conj(H[b]) * per_road(C[..., a, b, :, :])).real
     return out
 
 
@@ -144,17 +165,21 @@ def band_rms(
     band_hz: tuple[np.ndarray | float, np.ndarray | float] | None = None,
     *,
     weighting: np.ndarray | None = None,
+    road_axes: int = 0,
 ) -> np.ndarray:
-    """Band-limited RMS of each output of a vehicle on a road at each speed.
+    """Band-limited RMS of each output of a vehicle on a road (or on many roads at once) at
+    each speed.
 
     Parameters
     ----------
-    frf, road_csd
-        As :func:`output_spectra`.
+    frf, road_csd, road_axes
+        As :func:`output_spectra`: the FRF, the road input (m²/Hz) and the number of its
+        leading road axes ``R`` (e.g. ``road_axes=1`` with the PSDs of ``R`` segments,
+        ``(R, f)`` or ``(R, V, f)``).
     band_hz
         Integration limits ``(lo, hi)``, Hz, each a number or one per speed ``(V,)`` (e.g.
         ``(V n1, V n2)`` for a spatial band ``[n1, n2]`` in cycles/m); default the FRF's
-        whole grid ``(f[0], f[-1])`` (the plain trapezoidal rule).
+        whole grid ``(f[0], f[-1])`` (the plain trapezoidal rule). The same for every road.
     weighting
         Optional squared frequency weighting ``|W(f)|²`` on the FRF's grid ``(f,)`` (e.g.
         ISO 2631-1 Wk: then the result is the weighted RMS ``a_w``).
@@ -162,7 +187,7 @@ def band_rms(
     Returns
     -------
     numpy.ndarray
-        ``σ`` ``(..., o, V)``, in each output's unit.
+        ``σ`` ``(*R, ..., o, V)``, in each output's unit.
 
     Notes
     -----
@@ -170,12 +195,14 @@ def band_rms(
     :func:`output_spectra` and the clipped trapezoid weights ``w`` of
     :func:`clipped_trapezoid_weights` (exact for an integrand linear between grid points);
     the sum is expanded over input pairs, ``Σ_jk Re(Y_j Y_k* Σ_i w_i S_{t_j t_k} e^{−iω(x_j−x_k)/V})``,
-    so a speed sweep is a few matrix products (:func:`roadvib.vehicle.kernels.weighted_power`).
+    so a speed sweep is a few matrix products (:func:`roadvib.vehicle.kernels.weighted_power`);
+    many roads share the pair products ``Y_j Y_k*`` and add columns to the same products
+    (one call for all the segments of a file costs little more than one segment).
     Tracks given one PSD are uncorrelated. docs/method.md §3.
     """
     from roadvib.vehicle import kernels  # numba: imported where used
 
-    S, C = _road_input(frf, road_csd)
+    _, S, C = _road_input(frf, road_csd, road_axes)
     f, v = frf.frequency_hz, frf.speeds_m_s
     lo, hi = (f[0], f[-1]) if band_hz is None else band_hz
     lo_v = np.broadcast_to(np.asarray(lo, dtype=float), v.shape)
@@ -192,12 +219,12 @@ def band_rms(
     w, x, groups = frf.omega, frf.input_offsets_m, frf.input_tracks
     if C is None:
         assert S is not None
-        W = S * wq
+        W = S * wq  # (*R, V, f)
         if w2 is not None:
-            W = W * w2[None, :]
+            W = W * w2
         ms = kernels.weighted_power(Y, w, x, v, W, input_groups=groups)
     else:
-        CW = C * wq[None, None]
+        CW = C * wq  # (*R, g, g, V, f)
         if w2 is not None:
             CW = CW * w2
         ms = kernels.weighted_power(Y, w, x, v, None, input_groups=groups, cross_weights=CW)

@@ -253,14 +253,17 @@ def weighted_power(
     input_groups: np.ndarray | None = None,
     cross_weights: np.ndarray | None = None,
 ) -> np.ndarray:
-    """``Σ_f W(V, f) |Σ_j Y_j(f) e^{−iω_f x_j/V}|²`` for every parameter set, output and speed.
+    """``Σ_f W(V, f) |Σ_j Y_j(f) e^{−iω_f x_j/V}|²`` for every parameter set, output and speed,
+    and for many weightings (roads) at once.
 
     This is the mean square of a response when ``W(V, f) = S(f; V) Δf`` is the one-sided
     road PSD at speed ``V`` times the frequency step. It expands the squared sum into
     cross terms ``Re(Y_j Y_k* e^{−iω(x_j−x_k)/V})``; the products ``Y_j Y_k*`` of all pairs
     are laid side by side (one block of frequencies per distinct offset difference, real
-    and imaginary parts) so that the whole speed sweep is one matrix product
-    ``(…·o, blocks·f) @ (blocks·f, V)`` (one BLAS call) and never forms the ``(…, V, f)`` grid.
+    and imaginary parts) so that the whole speed sweep, for every road, is one matrix
+    product ``(…·o, blocks·f) @ (blocks·f, R·V)`` (one BLAS call: the pair products are
+    computed once per call and shared by the ``R·V`` weight columns) and never forms the
+    ``(…, V, f)`` grid.
 
     Parameters
     ----------
@@ -273,51 +276,73 @@ def weighted_power(
     speeds_m_s
         Speeds, m/s, ``(V,)``.
     weights
-        ``W``, shape ``(V, f)`` (or ``(f,)`` for the same weight at every speed).
+        ``W``, shape ``(V, f)`` (or ``(f,)`` for the same weight at every speed), or
+        ``(*R, V, f)`` (``V`` may be 1) with leading road axes ``R``: independent
+        weightings (e.g. the PSDs of many road segments) evaluated together.
     input_groups
         Track index of each input; with ``weights``, inputs on different tracks are
         uncorrelated (their pairs add nothing); default: every input on track 0 (fully
         coherent, delayed copies).
     cross_weights
         General form replacing ``weights``: complex ``W_ab(V, f)`` for
-        every pair of tracks, shape ``(g, g, V, f)`` (Hermitian in ``a, b``; ``g`` tracks
-        numbered by ``input_groups``), e.g. the track cross-spectral matrix
-        ``S_ab(f; V) = E[Z_a Z_b*]`` times ``Δf``. The pair ``j, k`` then adds
-        ``Re(Y_j Y_k* W_{t_j t_k} e^{−iω(x_j−x_k)/V})`` (measured roads: unequal
-        auto-spectra, complex cross-spectra).
+        every pair of tracks, shape ``(*R, g, g, V, f)`` (``V`` may be 1; Hermitian in
+        ``a, b``; ``g`` tracks numbered by ``input_groups``; optional leading road axes
+        ``R``), e.g. the track cross-spectral matrix ``S_ab(f; V) = E[Z_a Z_b*]`` times
+        ``Δf``. The pair ``j, k`` then adds ``Re(Y_j Y_k* W_{t_j t_k} e^{−iω(x_j−x_k)/V})``
+        (measured roads: unequal auto-spectra, complex cross-spectra).
 
     Returns
     -------
     numpy.ndarray
-        Real array ``(..., o, V)``.
+        Real array ``(*R, ..., o, V)`` (``R`` the road axes of the weights, none for
+        ``(V, f)``).
     """
     w = np.asarray(omega, dtype=float)
     x = np.asarray(offsets_m, dtype=float)
     v = np.atleast_1d(np.asarray(speeds_m_s, dtype=float))
     m = x.size
+    nf, nv = w.size, v.size
     groups = np.zeros(m, dtype=int) if input_groups is None else np.asarray(input_groups)
-    out = np.zeros((*Y.shape[:-3], Y.shape[-2], v.size))
-    # move frequency last for matmul: (..., o, m, f)
-    Yt = np.moveaxis(Y, -3, -1)
+    lead, no = Y.shape[:-3], Y.shape[-2]
+
+    def by_road(out: np.ndarray, roads: tuple[int, ...]) -> np.ndarray:
+        """``(*lead, o, R·V)`` → ``(*R, *lead, o, V)``."""
+        out = out.reshape(*lead, no, -1, nv)
+        return np.moveaxis(out, -2, 0).reshape(*roads, *lead, no, nv)
+
     if cross_weights is not None:
         CW = np.asarray(cross_weights)
         ng = int(groups.max()) + 1
-        if CW.ndim != 4 or CW.shape[:2] != (ng, ng):
-            raise ValueError(f"cross_weights must have shape ({ng}, {ng}, V, f), got {CW.shape}")
-        CW = np.broadcast_to(CW, (ng, ng, v.size, w.size))
+        if CW.ndim < 4 or CW.shape[-4:-2] != (ng, ng):
+            raise ValueError(f"cross_weights must have shape (..., {ng}, {ng}, V, f), got {CW.shape}")
+        roads = CW.shape[:-4]
+        CW = np.broadcast_to(CW, (*roads, ng, ng, nv, nf))
+        CW = CW.reshape(-1, ng, ng, nv, nf) if roads else CW[None]
+        nr = CW.shape[0]
+        # move frequency last for matmul: (..., o, m, f)
+        Yt = np.moveaxis(Y, -3, -1)
+        acc = np.zeros((*lead, no, nr * nv))
         for j in range(m):
             for k in range(j, m):
                 P = Yt[..., j, :] * np.conj(Yt[..., k, :])  # (..., o, f)
-                Q = CW[groups[j], groups[k]].T * np.exp(-1j * w[:, None] * (x[j] - x[k]) / v[None, :])  # (f, V)
-                out += (1.0 if j == k else 2.0) * (P.real @ Q.real - P.imag @ Q.imag)
-        return out
+                E = np.exp(-1j * w[:, None] * (x[j] - x[k]) / v[None, :])  # (f, V)
+                if nr == 1:
+                    Q = CW[0, groups[j], groups[k]].T * E  # (f, V)
+                else:
+                    Q = (np.moveaxis(CW[:, groups[j], groups[k]], -1, 0) * E[:, None, :]).reshape(nf, nr * nv)
+                acc += (1.0 if j == k else 2.0) * (P.real @ Q.real - P.imag @ Q.imag)
+        return by_road(acc, roads)
     if weights is None:
         raise ValueError("weights are needed unless cross_weights is given")
-    W = np.broadcast_to(np.asarray(weights, dtype=float), (v.size, w.size))
+    W = np.asarray(weights, dtype=float)
+    roads = W.shape[:-2]
+    # (f, R, V): the weight columns of every road and speed side by side
+    Wt = np.broadcast_to(W, (*roads, nv, nf)).reshape(-1, nv, nf).transpose(2, 0, 1)
+    nr = Wt.shape[1]
     # every distinct offset difference between inputs on one track is one block of weights over
     # frequency; the pair products of all input pairs are written next to each other so
-    # that the sum over pairs, frequencies and the speed sweep is ONE matrix product
-    # (B·o, blocks·f) @ (blocks·f, V)
+    # that the sum over pairs, frequencies, roads and the speed sweep is ONE matrix product
+    # (B·o, blocks·f) @ (blocks·f, R·V)
     slots: dict[float, tuple[int, int]] = {}
     pairs = []
     for j in range(m):
@@ -330,25 +355,22 @@ def weighted_power(
                 slots[dx] = (n_used, -1 if dx == 0.0 else n_used + 1)
             pairs.append((j, k, *slots[dx], 1.0 if j == k else 2.0))
     if not pairs:
-        return out
-    lead = Y.shape[:-3]
-    nf, no = Y.shape[-3], Y.shape[-2]
+        return np.zeros((*roads, *lead, no, nv))
     n_blocks = max(max(r, i) for _, _, r, i, _ in pairs) + 1
-    blocks = np.empty((n_blocks, nf, v.size))  # the weights of each block, (f, V)
+    blocks = np.empty((n_blocks, nf, nr, nv))  # the weights of each block, (f, R, V)
     for dx, (r, i) in slots.items():
-        Wjk = W.T
         if i < 0:
-            blocks[r] = Wjk
+            blocks[r] = Wt
         else:
-            theta = w[:, None] * dx / v[None, :]  # (f, V)
-            np.multiply(Wjk, np.cos(theta), out=blocks[r])
-            np.multiply(Wjk, np.sin(theta), out=blocks[i])
+            theta = (w[:, None] * dx / v[None, :])[:, None, :]  # (f, 1, V)
+            np.multiply(Wt, np.cos(theta), out=blocks[r])
+            np.multiply(Wt, np.sin(theta), out=blocks[i])
     Yb = np.ascontiguousarray(Y, dtype=complex).reshape(-1, nf, no, m)
     P = np.zeros((Yb.shape[0] * no, n_blocks * nf))
     pj, pk, pr, pi_, pf = (np.array(c) for c in zip(*pairs, strict=True))
     _pair_products(Yb, pj.astype(np.int64), pk.astype(np.int64), pr.astype(np.int64), pi_.astype(np.int64),
                    pf.astype(float), P)
-    return (P @ blocks.reshape(n_blocks * nf, v.size)).reshape(*lead, no, v.size)
+    return by_road(P @ blocks.reshape(n_blocks * nf, nr * nv), roads)
 
 
 @numba.njit(cache=True)
