@@ -178,8 +178,10 @@ def test_locate_flags_the_papers_undulation(tmp_path: Path) -> None:
 
 
 def test_response_rows_match_the_response_module(reference: Path) -> None:
-    """Every response row of a file is, bit for bit, the library's response and comfort
-    of that segment's own PSD (one ``response`` call for all speeds, as documented)."""
+    """Every response row of a file is the library's response and comfort of that segment's
+    own PSD (one ``response`` call for all speeds, as documented), to round-off: the batch
+    evaluates all segment tracks of a grid in one call of the power kernel (a matrix
+    product with more columns)."""
     resp = read_dataset(reference / "response")
     assert resp.num_rows > 0, "the response table is empty"
     from roadvib.response import spectral as rmod
@@ -201,12 +203,13 @@ def test_response_rows_match_the_response_module(reference: Path) -> None:
                           outputs=["heave_acceleration", "pitch_acceleration"],
                           track=k, band=(0.01, 10.0), keep_psd=False)
         iv = int(np.argmin(np.abs(np.array(speeds) * 3.6 - row["speed_km_per_h"])))
-        assert row["heave_acc_rms_m_per_s2"] == float(r.rms[0, iv])
-        assert row["pitch_acc_rms_rad_per_s2"] == float(r.rms[1, iv])
+        assert row["heave_acc_rms_m_per_s2"] == pytest.approx(float(r.rms[0, iv]), rel=1e-13, abs=0)
+        assert row["pitch_acc_rms_rad_per_s2"] == pytest.approx(float(r.rms[1, iv]), rel=1e-13, abs=0)
         v = speeds[iv]
         f = np.geomspace(v * r.band_cycles_per_m[0], v * r.band_cycles_per_m[1], 1200)
         c = spectral_comfort(model, f, v, r.road.temporal_psd(f, v))
-        assert (row["aw_m_per_s2"], row["comfort_class"]) == (c.vibration_total_value_m_s2, c.comfort_class)
+        assert row["aw_m_per_s2"] == pytest.approx(c.vibration_total_value_m_s2, rel=1e-13, abs=0)
+        assert row["comfort_class"] == c.comfort_class
         fit = list(classify(sp).values())[k]
         s_row = seg[row["segment"]]
         assert s_row[f"iso8608_gd_n0_{row['track']}_m3"] == fit.gd_n0_m3

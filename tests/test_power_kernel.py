@@ -162,3 +162,73 @@ def test_bad_road_input_is_a_parameter_error():
         band_rms(frf, np.ones((1, 1, frf.frequency_hz.size)))  # one track for a vehicle on two
     with pytest.raises(ParameterError, match="weighting"):
         band_rms(frf, np.ones(frf.frequency_hz.size), weighting=np.ones(3))
+
+
+def _each_road(fn, frf, road, n_axes, **kw):
+    """``fn`` of every road of ``road`` (``n_axes`` leading road axes) alone, stacked."""
+    shape = road.shape[:n_axes]
+    flat = road.reshape(-1, *road.shape[n_axes:])
+    return np.stack([fn(frf, r, **kw) for r in flat]).reshape(*shape, *fn(frf, flat[0], **kw).shape)
+
+
+@pytest.mark.parametrize("seed", [8, 9])
+def test_many_roads_at_once_equal_each_road_alone_and_the_brute_force_sum(seed):
+    rng = np.random.default_rng(seed)
+    frf = random_frf(rng, lead=(2,))
+    f, v = frf.frequency_hz, frf.speeds_m_s
+    band = (rng.uniform(f[2], f[10], v.size), rng.uniform(f[-10], f[-2], v.size))
+    w2 = rng.uniform(0.0, 2.0, f.size)
+    csd = np.stack([random_csd(rng, 2, v.size, f.size) for _ in range(5)])  # (R, g, g, V, f)
+    psd = rng.uniform(0.1, 1.0, (5, v.size, f.size))  # (R, V, f)
+    cases = [(csd, 1), (csd[:, :, :, 0], 1), (csd.reshape(5, 1, 2, 2, v.size, f.size), 2),
+             (psd, 1), (psd[:, 1], 1), (psd.reshape(1, 5, v.size, f.size), 2)]
+    for road, k in cases:
+        got = band_rms(frf, road, band, weighting=w2, road_axes=k)
+        alone = _each_road(band_rms, frf, road, k, band_hz=band, weighting=w2)
+        assert got.shape == (*road.shape[:k], 2, 3, v.size) == alone.shape
+        # the same arithmetic, in one matrix product with R·V columns instead of V (BLAS may
+        # block it differently: round-off only)
+        np.testing.assert_allclose(got, alone, rtol=1e-14, atol=0)
+        spectra = output_spectra(frf, road, road_axes=k)
+        assert np.array_equal(spectra, _each_road(output_spectra, frf, road, k))  # elementwise: exact
+    # against the per-input double sum, integrated independently of the kernel's weights
+    for r in range(csd.shape[0]):
+        ref = brute_force_psd(frf, csd[r])  # (2, o, V, f)
+        for i in range(v.size):
+            want = [[trapezoid_on_band(f, w2 * ref[p, o, i], band[0][i], band[1][i]) for o in range(3)]
+                    for p in range(2)]
+            np.testing.assert_allclose(band_rms(frf, csd, band, weighting=w2, road_axes=1)[r, :, :, i] ** 2,
+                                       want, rtol=1e-10)
+    for r in range(psd.shape[0]):
+        diag = np.zeros((2, 2, v.size, f.size), dtype=complex)
+        diag[0, 0] = diag[1, 1] = psd[r]
+        np.testing.assert_allclose(band_rms(frf, psd, road_axes=1)[r] ** 2,
+                                   np.trapezoid(brute_force_psd(frf, diag), f, axis=-1), rtol=1e-10)
+
+
+def test_many_roads_on_a_vehicle_model():
+    """A built-in car (delayed inputs on two tracks, one speed or several) and the batch's
+    case: the PSDs of many segments at one speed, ``(R, f)``."""
+    car = builtin_vehicle("fullcar_sedan")
+    f = np.geomspace(0.3, 40.0, 800)
+    rng = np.random.default_rng(10)
+    for v in (np.array([20.0]), np.array([12.0, 27.0, 35.0])):
+        frf = car.frf(f, v, ["heave_acceleration", "pitch_acceleration", "roll_acceleration"])
+        S = rng.uniform(0.5, 2.0, (7, f.size)) * 1e-6 / (1 + f) ** 2
+        got = band_rms(frf, S, (v * 0.02, v * 2.0), road_axes=1)
+        assert got.shape == (7, 3, v.size)
+        for r in range(S.shape[0]):
+            np.testing.assert_allclose(got[r], band_rms(frf, S[r], (v * 0.02, v * 2.0)), rtol=1e-14, atol=0)
+
+
+def test_bad_road_axes_is_a_parameter_error():
+    rng = np.random.default_rng(11)
+    frf = random_frf(rng)
+    S = np.ones((4, frf.frequency_hz.size))
+    for bad in (-1, 2, 1.0, True):
+        with pytest.raises(ParameterError, match="road_axes"):
+            band_rms(frf, S, road_axes=bad)
+    with pytest.raises(ParameterError, match="road_csd"):
+        band_rms(frf, S, road_axes=0)  # four rows are not the FRF's three speeds
+    with pytest.raises(ParameterError, match="road_csd"):
+        output_spectra(frf, np.ones((4, 2, frf.frequency_hz.size)), road_axes=1)  # 2 speeds for 3
