@@ -336,9 +336,8 @@ def weighted_power(
         raise ValueError("weights are needed unless cross_weights is given")
     W = np.asarray(weights, dtype=float)
     roads = W.shape[:-2]
-    # (f, R, V): the weight columns of every road and speed side by side
-    Wt = np.broadcast_to(W, (*roads, nv, nf)).reshape(-1, nv, nf).transpose(2, 0, 1)
-    nr = Wt.shape[1]
+    Wr = np.broadcast_to(W, (*roads, nv, nf)).reshape(-1, nv, nf)  # (R, V, f)
+    nr = Wr.shape[0]
     # every distinct offset difference between inputs on one track is one block of weights over
     # frequency; the pair products of all input pairs are written next to each other so
     # that the sum over pairs, frequencies, roads and the speed sweep is ONE matrix product
@@ -357,20 +356,22 @@ def weighted_power(
     if not pairs:
         return np.zeros((*roads, *lead, no, nv))
     n_blocks = max(max(r, i) for _, _, r, i, _ in pairs) + 1
-    blocks = np.empty((n_blocks, nf, nr, nv))  # the weights of each block, (f, R, V)
+    # the weights of each block, stored as (R, V, blocks, f): every road's and speed's column
+    # of the product is a contiguous row here (the fills run along f)
+    blocks = np.empty((nr, nv, n_blocks, nf))
     for dx, (r, i) in slots.items():
         if i < 0:
-            blocks[r] = Wt
+            blocks[:, :, r] = Wr
         else:
-            theta = (w[:, None] * dx / v[None, :])[:, None, :]  # (f, 1, V)
-            np.multiply(Wt, np.cos(theta), out=blocks[r])
-            np.multiply(Wt, np.sin(theta), out=blocks[i])
+            theta = w[None, :] * dx / v[:, None]  # (V, f)
+            np.multiply(Wr, np.cos(theta), out=blocks[:, :, r])
+            np.multiply(Wr, np.sin(theta), out=blocks[:, :, i])
     Yb = np.ascontiguousarray(Y, dtype=complex).reshape(-1, nf, no, m)
     P = np.zeros((Yb.shape[0] * no, n_blocks * nf))
     pj, pk, pr, pi_, pf = (np.array(c) for c in zip(*pairs, strict=True))
     _pair_products(Yb, pj.astype(np.int64), pk.astype(np.int64), pr.astype(np.int64), pi_.astype(np.int64),
                    pf.astype(float), P)
-    return by_road(P @ blocks.reshape(n_blocks * nf, nr * nv), roads)
+    return by_road(P @ blocks.reshape(nr * nv, n_blocks * nf).T, roads)
 
 
 @numba.njit(cache=True)
