@@ -232,3 +232,24 @@ def test_bad_road_axes_is_a_parameter_error():
         band_rms(frf, S, road_axes=0)  # four rows are not the FRF's three speeds
     with pytest.raises(ParameterError, match="road_csd"):
         output_spectra(frf, np.ones((4, 2, frf.frequency_hz.size)), road_axes=1)  # 2 speeds for 3
+
+
+def test_a_weighting_per_output_equals_each_output_with_its_own():
+    """``weighting`` ``(o, f)``: output ``o`` weighted by its own ``|W_o|²`` (the seat axes of
+    a comfort evaluation in one call), as each output alone and as the brute-force sum."""
+    rng = np.random.default_rng(12)
+    frf = random_frf(rng, lead=(2,))
+    f, v = frf.frequency_hz, frf.speeds_m_s
+    w2 = rng.uniform(0.0, 2.0, (3, f.size))
+    csd = np.stack([random_csd(rng, 2, v.size, f.size) for _ in range(3)])
+    psd = rng.uniform(0.1, 1.0, (3, v.size, f.size))
+    for road in (csd, psd):
+        got = band_rms(frf, road, weighting=w2, road_axes=1)
+        for o, name in enumerate(frf.outputs):
+            alone = band_rms(frf.select([name]), road, weighting=w2[o], road_axes=1)[..., 0, :]
+            np.testing.assert_allclose(got[..., o, :], alone, rtol=1e-13, atol=0)
+    ref = brute_force_psd(frf, csd[1])  # (2, o, V, f)
+    want = np.trapezoid(w2[None, :, None, :] * ref, f, axis=-1)
+    np.testing.assert_allclose(band_rms(frf, csd[1], weighting=w2) ** 2, want, rtol=1e-10)
+    with pytest.raises(ParameterError, match="weighting"):
+        band_rms(frf, psd, weighting=w2[:2], road_axes=1)

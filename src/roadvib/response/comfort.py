@@ -551,11 +551,13 @@ def spectral_comfort_rows(
     """Comfort value ``a_v`` and class of the reference seat for many road PSDs on one grid.
 
     The path of :func:`spectral_comfort` (the seat FRF :meth:`~roadvib.vehicle.frf.FRF.combine`
-    and :func:`roadvib.response.power.band_rms` per seat axis) with all rows in one call of
-    the kernel per axis (``road_axes=1``): the seat FRFs and the weightings are formed once
-    for all rows (a batch: every segment of a file on the same grid). Per row the value is
-    ``spectral_comfort(model, f, V, psd, seats=seats).vibration_total_value_m_s2`` to
-    round-off (the kernel's matrix product has more columns).
+    and :func:`roadvib.response.power.band_rms` with each axis' ISO 2631-1 weighting) with
+    all rows and all axes of the reference seat in one call of the kernel (``road_axes=1``
+    and a weighting per axis): the seat FRF, its pair products and the weightings are formed
+    once for all rows (a batch: every segment of a file on the same grid). Per row the value
+    is ``spectral_comfort(model, f, V, psd, seats=seats).vibration_total_value_m_s2`` to
+    round-off (the kernel's matrix product has more columns, the weighting is applied to
+    the FRF's side of it).
 
     Parameters
     ----------
@@ -587,10 +589,9 @@ def spectral_comfort_rows(
     frf = FRF.from_model(model, f, np.array([float(speed_m_s)]), seat_outputs(model, seats))
     axes = seat_axes(model, seats[0])
     seat_frf = frf.combine(axes)
-    a_w = {axis: band_rms(seat_frf.select([axis]), S, weighting=weighting_squared(f, AXIS_WEIGHTING[axis]),
-                          road_axes=1)[:, 0, 0]
-           for axis in axes}  # (rows,) per axis
-    a_v = np.array([vibration_total_value({a: float(v[i]) for a, v in a_w.items()}) for i in range(S.shape[0])])
+    w2 = np.stack([weighting_squared(f, AXIS_WEIGHTING[axis]) for axis in axes])  # (axes, f)
+    a_w = band_rms(seat_frf, S, weighting=w2, road_axes=1)[:, :, 0].tolist()  # (rows, axes)
+    a_v = np.array([vibration_total_value(dict(zip(axes, row, strict=True))) for row in a_w])
     return a_v, [comfort_class(float(a)) for a in a_v]
 
 

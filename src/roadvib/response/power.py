@@ -182,7 +182,10 @@ def band_rms(
         whole grid ``(f[0], f[-1])`` (the plain trapezoidal rule). The same for every road.
     weighting
         Optional squared frequency weighting ``|W(f)|²`` on the FRF's grid ``(f,)`` (e.g.
-        ISO 2631-1 Wk: then the result is the weighted RMS ``a_w``).
+        ISO 2631-1 Wk: then the result is the weighted RMS ``a_w``), or one per output
+        ``(o, f)`` (e.g. the seat axes z with Wk and ry with We in one call; applied to the
+        FRF's pair products instead of the road's weights: equal to the ``(f,)`` form output
+        by output to round-off).
 
     Returns
     -------
@@ -208,11 +211,14 @@ def band_rms(
     lo_v = np.broadcast_to(np.asarray(lo, dtype=float), v.shape)
     hi_v = np.broadcast_to(np.asarray(hi, dtype=float), v.shape)
     wq = clipped_trapezoid_weights(f, lo_v, hi_v)  # (V, f)
-    w2 = None
+    w2 = w2_out = None
     if weighting is not None:
         w2 = np.asarray(weighting, dtype=float)
-        if w2.shape != f.shape:
-            raise ParameterError("weighting", f"|W(f)|² of shape {w2.shape} for {f.size} frequencies")
+        if w2.shape == (len(frf.outputs), f.size):
+            w2, w2_out = None, w2
+        elif w2.shape != f.shape:
+            raise ParameterError("weighting", f"|W(f)|² of shape {w2.shape} for {f.size} frequencies "
+                                 f"(or {len(frf.outputs)} outputs x {f.size})")
     Y = np.moveaxis(frf.receptance, -1, -3)  # (..., f, o, m)
     if frf.kind == "inertance":
         Y = Y * (frf.omega**2)[:, None, None]
@@ -222,10 +228,11 @@ def band_rms(
         W = S * wq  # (*R, V, f)
         if w2 is not None:
             W = W * w2
-        ms = kernels.weighted_power(Y, w, x, v, W, input_groups=groups)
+        ms = kernels.weighted_power(Y, w, x, v, W, input_groups=groups, output_weights=w2_out)
     else:
         CW = C * wq  # (*R, g, g, V, f)
         if w2 is not None:
             CW = CW * w2
-        ms = kernels.weighted_power(Y, w, x, v, None, input_groups=groups, cross_weights=CW)
+        ms = kernels.weighted_power(Y, w, x, v, None, input_groups=groups, cross_weights=CW,
+                                    output_weights=w2_out)
     return np.sqrt(np.maximum(ms, 0.0))

@@ -252,6 +252,7 @@ def weighted_power(
     *,
     input_groups: np.ndarray | None = None,
     cross_weights: np.ndarray | None = None,
+    output_weights: np.ndarray | None = None,
 ) -> np.ndarray:
     """``Σ_f W(V, f) |Σ_j Y_j(f) e^{−iω_f x_j/V}|²`` for every parameter set, output and speed,
     and for many weightings (roads) at once.
@@ -290,6 +291,11 @@ def weighted_power(
         ``R``), e.g. the track cross-spectral matrix ``S_ab(f; V) = E[Z_a Z_b*]`` times
         ``Δf``. The pair ``j, k`` then adds ``Re(Y_j Y_k* W_{t_j t_k} e^{−iω(x_j−x_k)/V})``
         (measured roads: unequal auto-spectra, complex cross-spectra).
+    output_weights
+        Optional real factor ``U_o(f)`` per output and frequency, ``(o, f)``, multiplying
+        output ``o``'s terms (e.g. a squared frequency weighting ``|W_o(f)|²`` of its own
+        per output: ``Σ_f U_o W |…|²``); applied to the pair products, so every road and
+        speed column still shares one matrix product.
 
     Returns
     -------
@@ -325,6 +331,8 @@ def weighted_power(
         for j in range(m):
             for k in range(j, m):
                 P = Yt[..., j, :] * np.conj(Yt[..., k, :])  # (..., o, f)
+                if output_weights is not None:
+                    P = P * output_weights
                 E = np.exp(-1j * w[:, None] * (x[j] - x[k]) / v[None, :])  # (f, V)
                 if nr == 1:
                     Q = CW[0, groups[j], groups[k]].T * E  # (f, V)
@@ -371,6 +379,8 @@ def weighted_power(
     pj, pk, pr, pi_, pf = (np.array(c) for c in zip(*pairs, strict=True))
     _pair_products(Yb, pj.astype(np.int64), pk.astype(np.int64), pr.astype(np.int64), pi_.astype(np.int64),
                    pf.astype(float), P)
+    if output_weights is not None:
+        P.reshape(-1, no, n_blocks, nf)[...] *= np.asarray(output_weights, dtype=float)[None, :, None, :]
     return by_road(P @ blocks.reshape(nr * nv, n_blocks * nf).T, roads)
 
 
