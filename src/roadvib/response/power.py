@@ -24,6 +24,11 @@ The road input ``road_csd`` is, at the FRF's frequencies:
   (``S_01 = γ √(S_00 S_11)``) or measured spectra
   (:meth:`roadvib.road.input_spectrum.TrackInputs.cross_psd`).
 
+Many independent roads (the segments of a file) are evaluated in one call with
+``road_axes=k``: ``k`` leading road axes before one of these forms, e.g. PSDs ``(R, f)`` or
+``(R, V, f)``, give results ``(R, ..., o, V)``; the FRF's pair products are formed once and
+every road adds columns to the same matrix product (:func:`band_rms`).
+
 References
 ----------
 .. [1] Newland, D. E. (1993). An Introduction to Random Vibrations, Spectral and Wavelet
