@@ -17,6 +17,7 @@ import re
 import time
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from roadvib.errors import ParameterError, RoadvibError
@@ -71,6 +72,26 @@ def _die_with_parent(parent_pid: int) -> None:
     threading.Thread(target=watch, name="roadvib-parent-watch", daemon=True).start()
 
 
+#: Environment of the pool's worker processes: one thread per BLAS / OpenMP library, as
+#: dask's nanny gives its workers (``distributed.nanny.pre-spawn-environ``): each worker is
+#: one process meant for one CPU, and the pool and a cluster then run a file the same way.
+#: A value the user set is kept.
+WORKER_ENVIRONMENT = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+
+
+@contextmanager
+def _worker_environment() -> Iterator[None]:
+    """Within the block, processes started get :data:`WORKER_ENVIRONMENT` (this process's
+    own libraries are loaded already: only its children see it)."""
+    added = {k: v for k, v in WORKER_ENVIRONMENT.items() if k not in os.environ}
+    os.environ.update(added)
+    try:
+        yield
+    finally:
+        for k in added:
+            os.environ.pop(k, None)
+
+
 def _kill_pool(pool: cf.ProcessPoolExecutor) -> None:
     """Cancel what is pending and kill the worker processes now (not after their tasks)."""
     pool.shutdown(wait=False, cancel_futures=True)
@@ -97,7 +118,8 @@ def run_local(
     (``KeyboardInterrupt``, ``SystemExit`` from SIGTERM), the workers are killed at once.
     When a task raises, or its worker process dies, ``on_error(item, exception)`` gives its
     result (without it the exception propagates); a dead worker breaks the pool, so every
-    task pending in it then fails too, and the remaining items go to a new pool.
+    task pending in it then fails too, and the remaining items go to a new pool. The
+    workers run with one BLAS/OpenMP thread each (:data:`WORKER_ENVIRONMENT`).
     """
     if workers < 1:
         raise ParameterError("--workers", f"must be >= 1, got {workers}")
@@ -105,6 +127,16 @@ def run_local(
         for item in items:
             yield fn(item, *args)
         return
+    with _worker_environment():  # the workers start as the first tasks are submitted
+        yield from _run_pool(fn, items, workers=workers, args=args, in_flight=in_flight,
+                             on_error=on_error)
+
+
+def _run_pool(
+    fn: Callable[..., R], items: Iterable[T], *, workers: int, args: tuple[Any, ...],
+    in_flight: int | None, on_error: Callable[[T, BaseException], R] | None,
+) -> Iterator[R]:
+    """The pool of :func:`run_local` (``workers >= 2``)."""
     limit = in_flight or 4 * workers
     ctx = multiprocessing.get_context("spawn")
 
@@ -205,6 +237,8 @@ def run_dask(
 ) -> Iterator[R]:
     """``fn(item, *args)`` for every item on the cluster of ``client`` (see
     :func:`connect_dask`), yielding results in completion order; closes the client at the end.
+    ``args`` are scattered to every worker once (``client.scatter(..., broadcast=True)``)
+    and each task refers to them.
 
     Parameters
     ----------
@@ -225,6 +259,11 @@ def run_dask(
     try:
         limit = in_flight or max(8, 4 * sum(client.nthreads().values()))
         it = iter(items)
+        try:  # the shared arguments (the configuration) go to the workers once, not per task
+            args = tuple(client.scatter(a, broadcast=True, hash=False) for a in args)
+        except Exception as exc:
+            raise SchedulerLostError(f"lost the dask scheduler {getattr(client.scheduler, 'address', '?')}: "
+                                     f"{type(exc).__name__}: {exc}") from None
         pending: dict[Any, T] = {}
         lost_since: float | None = None
         woken = threading.Event()
