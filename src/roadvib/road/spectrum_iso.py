@@ -174,14 +174,10 @@ def _log_bias_and_weight(nu: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return digamma(half) - np.log(half), 1.0 / polygamma(1, np.minimum(half, _NU_CAP / 2))
 
 
-def _fit_bands(
-    n: np.ndarray, g: np.ndarray, mask: np.ndarray, n_range: tuple[float, float],
-    fraction: int, dof_bin: float,
-) -> tuple[float, float, float, int]:
-    """Return (Gd(n0) at w=2, Gd(n0) free, w free, n_bands) from bins where ``mask``."""
-    from scipy.optimize import minimize_scalar
-
-    centres = band_centres(*n_range, fraction=fraction)
+def _band_groups(n: np.ndarray, mask: np.ndarray, band: tuple[float, float], fraction: int) -> list[np.ndarray]:
+    """The PSD bins (boolean masks over ``n``, cycles/m) of each ``1/fraction``-octave band of
+    ``band`` that holds any bin where ``mask``; at least two bands, else AnalysisError."""
+    centres = band_centres(*band, fraction=fraction)
     half = 2.0 ** (0.5 / fraction)
     groups = []
     for c in centres:
@@ -189,9 +185,18 @@ def _fit_bands(
         if m.any():
             groups.append(m)
     if len(groups) < 2:
-        raise AnalysisError(
-            f"too few bands for an ISO 8608 fit in {n_range[0]:.3g} … {n_range[1]:.3g} cycles/m"
-        )
+        raise AnalysisError(f"too few bands for an ISO 8608 fit in {band[0]:.3g} … {band[1]:.3g} cycles/m")
+    return groups
+
+
+def _fit_bands(
+    n: np.ndarray, g: np.ndarray, mask: np.ndarray, n_range: tuple[float, float],
+    fraction: int, dof_bin: float,
+) -> tuple[float, float, float, int]:
+    """Return (Gd(n0) at w=2, Gd(n0) free, w free, n_bands) from bins where ``mask``."""
+    from scipy.optimize import minimize_scalar
+
+    groups = _band_groups(n, mask, n_range, fraction)
     bins = np.array([m.sum() for m in groups], dtype=float)
     obs = np.array([g[m].mean() for m in groups])
     if np.any(obs <= 0):
@@ -333,17 +338,7 @@ def _w2_plan(n: np.ndarray, band: tuple[float, float], fraction: int, dof_bin: f
     """The ``w = 2`` fit of :func:`_fit_bands` on one grid, as a function of the PSD rows
     ``(k, f)`` -> ``Gd(n0)`` ``(k,)``, with the same arithmetic (so the same bits)."""
     mask = (n >= band[0]) & (n <= band[1])
-    centres = band_centres(*band, fraction=fraction)
-    half = 2.0 ** (0.5 / fraction)
-    groups = []
-    for c in centres:
-        m = mask & (n >= c / half) & (n < c * half) & (n > 0)
-        if m.any():
-            groups.append(m)
-    if len(groups) < 2:
-        raise AnalysisError(
-            f"too few bands for an ISO 8608 fit in {band[0]:.3g} … {band[1]:.3g} cycles/m"
-        )
+    groups = _band_groups(n, mask, band, fraction)
     bins = np.array([m.sum() for m in groups], dtype=float)
     bias, wt = _log_bias_and_weight(dof_bin * bins / _HANN_ENBW)
     w = iso_8608.W_CLASSIFICATION
