@@ -180,3 +180,20 @@ def test_speed_defaults_to_the_design_speed() -> None:
             continue
         assert not p.required, path
         assert "120 km/h" in (p.help or "") or "120km/h" in (p.help or ""), path
+
+
+@pytest.mark.parametrize(("argv", "named"), [
+    (["response", "--iso-class", "Q"], "--iso-class: unknown ISO 8608 class 'Q'"),
+    (["generate", "--iso-class", "C", "--length", "-5km", "-o", "x.csv"], "--length: length must be > 0"),
+    (["response", "--iso-class=Q"], "--iso-class: unknown"),
+])
+def test_a_bad_value_names_the_option_as_typed(argv: list[str], named: str, tmp_path: Path,
+                                               capsys: pytest.CaptureFixture[str],
+                                               monkeypatch: pytest.MonkeyPatch) -> None:
+    """A compute function's ParameterError("iso_class", …) reaches the user as the option
+    they typed (--iso-class), not the Python parameter name."""
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("roadvib: error: " + named), err
+    assert "Traceback" not in err

@@ -76,6 +76,19 @@ def main(argv: Sequence[str] | None = None, *, plain_warnings: bool | None = Non
     return _run(args)
 
 
+def _as_typed(exc: RoadvibError, args: list[str]) -> str:
+    """The error's message, naming the option as the user typed it: a compute function's
+    ``ParameterError("iso_class", …)`` becomes ``--iso-class: …`` when ``--iso-class`` is
+    on the command line."""
+    from roadvib.errors import ParameterError
+
+    if isinstance(exc, ParameterError) and exc.name.isidentifier():
+        option = "--" + exc.name.replace("_", "-")
+        if any(a == option or a.startswith(option + "=") for a in args):
+            return f"{option}: {exc.problem}"
+    return str(exc)
+
+
 def _run(args: list[str]) -> int:
     try:
         rv = app(args=args, prog_name="roadvib", standalone_mode=False)
@@ -88,7 +101,7 @@ def _run(args: list[str]) -> int:
     except RoadvibError as exc:
         if state["debug"]:
             raise
-        sys.stderr.write(error_line(str(exc)) + "\n")
+        sys.stderr.write(error_line(_as_typed(exc, args)) + "\n")
         return EXIT_BAD_INPUT
     except EXIT_TYPES as exc:
         return int(getattr(exc, "exit_code", 0) or 0)
