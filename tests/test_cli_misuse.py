@@ -197,3 +197,26 @@ def test_a_bad_value_names_the_option_as_typed(argv: list[str], named: str, tmp_
     err = capsys.readouterr().err
     assert err.startswith("roadvib: error: " + named), err
     assert "Traceback" not in err
+
+
+def test_output_suffix_chooses_the_format(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """``-o x.json`` / ``-o x.csv`` without --format writes that format (a table is for the
+    terminal); another suffix is refused with a hint."""
+    import json
+
+    assert main(["response", "--iso-class", "C", "-o", str(tmp_path / "r.json")]) == 0
+    assert json.loads((tmp_path / "r.json").read_text())["road"] == "ISO 8608 class C"
+    assert main(["response", "--iso-class", "C", "-o", str(tmp_path / "r.csv")]) == 0
+    assert (tmp_path / "r.csv").read_text().splitlines()[0] == "speed_km_h,output,unit,rms"
+    capsys.readouterr()
+    assert main(["response", "--iso-class", "C", "-o", str(tmp_path / "r.txt")]) == 2
+    assert "file name ending in .json or .csv" in capsys.readouterr().err
+    assert not (tmp_path / "r.txt").exists()
+
+
+def test_coherence_of_a_one_track_profile_says_so(capsys: pytest.CaptureFixture[str]) -> None:
+    from roadvib.data import example_profile_path
+
+    assert main(["coherence", str(example_profile_path())]) == 2
+    err = capsys.readouterr().err
+    assert "has one track" in err and "needs a profile with two tracks" in err, err

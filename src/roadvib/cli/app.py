@@ -252,11 +252,18 @@ def emit(
 ) -> None:
     """Print (or write to ``output``) ``data`` in the chosen format.
 
-    ``table`` prints a rich table itself; ``csv`` returns CSV text.
+    ``table`` prints a rich table itself; ``csv`` returns CSV text. With ``output`` and the
+    table format (the default), a ``.json`` or ``.csv`` file name chooses that format.
     """
     from roadvib.serialize import to_jsonable
 
     fmt = Format(fmt)
+    if fmt is Format.table and output is not None:  # a table is for the terminal: the file name says
+        suffix = output.suffix.lower()
+        if suffix == ".json":
+            fmt = Format.json
+        elif suffix == ".csv" and csv is not None:
+            fmt = Format.csv
     if fmt is Format.json:
         text = json.dumps(to_jsonable(data), indent=2) + "\n"
     elif fmt is Format.csv:
@@ -267,7 +274,7 @@ def emit(
         if table is None:
             raise RoadvibError("--format table is not available for this command")
         if output is not None:
-            raise RoadvibError("-o/--output needs --format json or csv")
+            raise RoadvibError("-o/--output needs --format json or csv (or a file name ending in .json or .csv)")
         table()
         return
     else:

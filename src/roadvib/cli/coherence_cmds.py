@@ -51,8 +51,11 @@ def coherence_cmd(
     if len(names) != 2:
         raise ParameterError("--tracks", f"give two tracks separated by a comma, got {tracks!r}")
     sel = [int(t) if t.isdigit() else t for t in names]
-    profile = read.read(file)
     seg = None if segment is None else parse_length(segment, name="--segment")
+    profile = read.read(file)
+    if profile.n_tracks < 2:
+        raise ParameterError("file", f"{file.name} has one track ({profile.track_names[0]}); the coherence of the "
+                             "left and right wheel paths needs a profile with two tracks")
     spec = two_track_spectrum(profile, tracks=sel, segment_length_m=seg)
     model = None
     if track_width is not None:
