@@ -35,19 +35,21 @@ from __future__ import annotations
 import math
 import re
 import warnings
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from roadvib.errors import InputFileError, ParameterError
+from roadvib.io._blocks import whole_line_blocks
 from roadvib.io._common import build_profile, length_factor, write_columns
 from roadvib.io.atomic import write_atomic
 from roadvib.limits import check_allocation
 from roadvib.profile import Profile
 from roadvib.vocab import OnGaps
 
-__all__ = ["read_erd", "write_erd"]
+__all__ = ["iter_erd_blocks", "read_erd", "write_erd"]
 
 MAGIC = "ERDFILEV2"
 _PER_CHANNEL = ("UNITSNAM", "SHORTNAM", "LONGNAME", "GENNAME", "SCALFACT")
@@ -456,3 +458,59 @@ def write_erd(
         bpath = path.with_name(path.name + ".bin")
         write_atomic(bpath, lambda tmp: np.ascontiguousarray(data.T, dtype="<f4").tofile(tmp))
     return write_atomic(path, write_text)
+
+
+def iter_erd_blocks(path: Path, *, nchan: int, npts: int, fmt: int, offset: int, header_lines: int,
+                    bin_path: Path | None, byteorder: str, block_bytes: int) -> Iterator[np.ndarray]:
+    """The samples of an ERD file block by block, ``(nchan, k)`` in the file's units (not
+    scaled): from ``bin_path`` for a binary file (``fmt`` bytes a value, ``byteorder``), else
+    the text data section of ``path`` from byte ``offset`` (after ``header_lines`` lines),
+    with the whole read's parser for blocks numpy's text parser refuses and its messages
+    (file and line; a sample count other than the header's ``npts``)."""
+    if fmt != -1:
+        assert bin_path is not None
+        per = max(1, block_bytes // (nchan * fmt))
+        dtype = np.dtype(byteorder + _BIN_DTYPES[fmt])
+        with open(bin_path, "rb") as fh:
+            for i in range(0, npts, per):
+                k = min(per, npts - i)
+                raw = np.fromfile(fh, dtype=dtype, count=k * nchan)
+                if raw.size != k * nchan:
+                    raise InputFileError(bin_path, "the file changed while it was read")
+                yield np.ascontiguousarray(raw.reshape(k, nchan).T, dtype=float)
+        return
+    need = nchan * npts
+    seen = 0
+    carry = np.empty(0)
+    line = header_lines + 1
+    with open(path, "rb") as fh:
+        fh.seek(offset)
+        for block in whole_line_blocks(fh, block_bytes):
+            flat = None
+            with warnings.catch_warnings():
+                warnings.simplefilter("error")
+                try:
+                    flat = np.fromstring(block, dtype=float, sep=" ")
+                except Exception:
+                    flat = None
+            if flat is None or np.isinf(flat).any():
+                try:
+                    text = block.decode("ascii")
+                except UnicodeDecodeError as exc:
+                    raise InputFileError(path, "data section is not plain text",
+                                         line=line + block[: exc.start].count(b"\n")) from None
+                rows = parse_text_rows(text.splitlines(), line, nchan, path)
+                flat = np.asarray(rows, dtype=float).ravel()
+            line += block.count(b"\n")
+            seen += flat.size
+            if seen > need:
+                continue  # counted, not kept: the end says how many there are
+            vals = np.concatenate((carry, flat)) if carry.size else flat
+            m = vals.size // nchan
+            carry = vals[m * nchan :]
+            if m:
+                yield np.ascontiguousarray(vals[: m * nchan].reshape(m, nchan).T)
+    if seen != need:
+        rows_n = seen // nchan
+        more = "truncated file?" if rows_n < npts else "extra data after the samples"
+        raise InputFileError(path, f"{rows_n} samples where the header says {npts} ({more})")

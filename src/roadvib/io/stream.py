@@ -56,16 +56,10 @@ from typing import Any
 import numpy as np
 
 from roadvib.errors import InputFileError, ParameterError
+from roadvib.io._blocks import data_lines, ends_with_newline, whole_line_blocks
 from roadvib.io._common import first_not_increasing
+from roadvib.io._file_checks import DistanceError, FileChecks
 from roadvib.profile import Profile
-from roadvib.profile.quality import Gap, _describe, _runs
-from roadvib.road.plausibility import (
-    _iri_and_worst_stretch,
-    iri_window,
-    judge_magnitudes,
-    judge_roughness,
-    slope_pairs,
-)
 
 __all__ = ["ProfileChunk", "ProfileReader", "iter_profile_chunks"]
 
@@ -97,172 +91,6 @@ class ProfileChunk:
     def core_elevation(self) -> np.ndarray:
         """Elevations (m) of the core samples, ``(n_tracks, n_core)`` (a view)."""
         return self.profile.elevation[:, self.core]
-
-
-# --------------------------------------------------------------------------- byte scan
-_NOT_PLAIN = np.zeros(256, bool)
-_NOT_PLAIN[[9, 10, 11, 12, 13, 32]] = True
-
-
-def _data_lines(block: bytes, comment: bytes) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Indices (0-based, among the block's lines) of the lines of ``block`` that hold data
-    (not blank, not a comment; ``block`` is whole lines), and the byte ranges
-    ``[starts, ends)`` of all its lines (line breaks excluded)."""
-    a = np.frombuffer(block, np.uint8)
-    if not a.size:
-        return np.empty(0, np.intp), np.empty(0, np.intp), np.empty(0, np.intp)
-    nl = np.flatnonzero(a == 10)
-    starts = np.concatenate(([0], nl + 1))
-    ends = np.concatenate((nl, [a.size]))
-    if starts[-1] == a.size:  # nothing after the final line break
-        starts, ends = starts[:-1], ends[:-1]
-    lens = ends - starts
-    first = a[np.minimum(starts, a.size - 1)]
-    odd_byte = _NOT_PLAIN[first]
-    if comment:
-        odd_byte |= first == comment[0]
-    keep = (lens > 0) & ~odd_byte
-    for j in np.flatnonzero((lens > 0) & odd_byte).tolist():
-        t = block[starts[j] : ends[j]].strip()
-        keep[j] = bool(t) and not (comment and t.startswith(comment))
-    return np.flatnonzero(keep), starts, ends
-
-
-def _whole_line_blocks(fh: Any, block_bytes: int) -> Iterator[bytes]:
-    """Blocks of whole lines from the open binary file (the last may lack a final line
-    break)."""
-    carry = b""
-    while chunk := fh.read(block_bytes):
-        buf = carry + chunk
-        cut = buf.rfind(b"\n") + 1
-        if cut == 0:
-            carry = buf
-            continue
-        yield buf[:cut]
-        carry = buf[cut:]
-    if carry:
-        yield carry
-
-
-# --------------------------------------------------------------------------- checks
-class _FileChecks:
-    """The whole-file checks of the readers (magnitudes, roughness, gaps) fed block by
-    block; :meth:`finish` decides them with the whole read's messages."""
-
-    def __init__(self, *, n: int, dx: float, start: float, units: Sequence[str],
-                 track_names: Sequence[str], path: Path, check_plausibility: bool,
-                 on_gaps: str) -> None:
-        self.n, self.dx, self.start = n, dx, start
-        self.units, self.names, self.path = list(units), list(track_names), path
-        self.plausibility, self.on_gaps = check_plausibility, on_gaps
-        nt = len(self.names)
-        self.hi = self.lo = float("nan")
-        self.idx = slope_pairs(n)
-        m = 0 if self.idx is None else self.idx.size
-        self.za = np.full((nt, m), np.nan)
-        self.zb = np.full((nt, m), np.nan)
-        self.spike = [0.0] * nt
-        self.spike_at = [-1] * nt
-        self.tail = np.empty((nt, 0))
-        self.w0, self.w1 = iri_window(n)
-        self.window = np.full((nt, self.w1 - self.w0), np.nan)
-        self.n_bad = 0
-        self.gaps: list[list[tuple[int, int]]] = [[] for _ in range(nt)]
-        self.n_gaps = [0] * nt
-        self.open_gap: list[int | None] = [None] * nt
-
-    def feed(self, b0: int, z: np.ndarray) -> None:
-        """Take the samples ``[b0, b0 + z.shape[1])`` (m)."""
-        b1 = b0 + z.shape[1]
-        with np.errstate(invalid="ignore"):
-            self.hi = float(np.fmax(self.hi, np.fmax.reduce(z, axis=None)))
-            self.lo = float(np.fmin(self.lo, np.fmin.reduce(z, axis=None)))
-        if self.idx is not None:
-            for arr, shift in ((self.za, 0), (self.zb, 1)):
-                j0, j1 = np.searchsorted(self.idx + shift, [b0, b1])
-                if j1 > j0:
-                    arr[:, j0:j1] = z[:, self.idx[j0:j1] + shift - b0]
-        if self.plausibility:
-            ext = np.concatenate((self.tail, z), axis=1)
-            first_centre = b0 - self.tail.shape[1] + 1
-            if ext.shape[1] >= 3:
-                d2 = np.abs(ext[:, :-2] - 2 * ext[:, 1:-1] + ext[:, 2:])
-                for k, row in enumerate(d2):
-                    with np.errstate(invalid="ignore"):
-                        j = int(np.nanargmax(row)) if np.isfinite(row).any() else -1
-                    if j >= 0 and row[j] > self.spike[k]:
-                        self.spike[k], self.spike_at[k] = float(row[j]), first_centre + j
-            self.tail = ext[:, -2:].copy()
-            a, b = max(b0, self.w0), min(b1, self.w1)
-            if b > a:
-                self.window[:, a - self.w0 : b - self.w0] = z[:, a - b0 : b - b0]
-        bad = ~np.isfinite(z)
-        nb = int(np.count_nonzero(bad))
-        if nb or any(g is not None for g in self.open_gap):
-            self.n_bad += nb
-            for k in range(z.shape[0]):
-                runs = _runs(bad[k])
-                og = self.open_gap[k]
-                if og is not None:
-                    if runs and runs[0][0] == 0:
-                        runs[0] = (og - b0, runs[0][1])
-                    else:
-                        runs.insert(0, (og - b0, 0))
-                    self.open_gap[k] = None
-                if runs and runs[-1][1] == z.shape[1] and b1 < self.n:
-                    self.open_gap[k] = b0 + runs[-1][0]
-                    runs.pop()
-                for i0, i1 in runs:
-                    self.n_gaps[k] += 1
-                    if len(self.gaps[k]) < 3:
-                        self.gaps[k].append((b0 + i0, b0 + i1))
-
-    def finish(self) -> None:
-        """Decide the whole-file checks (raises as the whole read would)."""
-        n, dx, start = self.n, self.dx, self.start
-        has_gaps = self.n_bad > 0
-        dz = dxs = None
-        if self.idx is not None:
-            dz = list(np.abs(self.zb - self.za))
-            if has_gaps:  # the whole read builds the distance axis then
-                dxs = (start + dx * (self.idx + 1)) - (start + dx * self.idx)
-            else:
-                dxs = np.full(self.idx.size, float(dx))
-        judge_magnitudes(self.hi, self.lo, dz, dxs, path=self.path, units=self.units)
-        if self.plausibility:
-            for k in range(len(self.names)):
-                r, worst, at_worst = _iri_and_worst_stretch(self.window[k], dx, n_total=n)
-                judge_roughness(k, self.spike[k], self.spike_at[k], r, worst, at_worst, dx=dx,
-                                path=self.path, units=self.units, track_names=self.names,
-                                start=start)
-        if has_gaps and self.on_gaps == "error":
-
-            def x(i: int) -> float:
-                return float(start + dx * i)
-
-            gaps = []
-            for k, name in enumerate(self.names):
-                for i0, i1 in self.gaps[k]:
-                    left = x(i0 - 1) if i0 > 0 else x(0)
-                    right = x(i1) if i1 < n else x(n - 1)
-                    gaps.append(Gap(name, x(i0), x(i1 - 1), i1 - i0, float(right - left),
-                                    i0 == 0 or i1 == n))
-            shown = gaps[:3]
-            total = sum(self.n_gaps)
-            listed = _describe(shown + [shown[-1]] * (total - len(shown)))
-            raise InputFileError(
-                self.path,
-                f"{self.n_bad} missing sample(s) in {total} gap(s): {listed}; "
-                "interpolate short gaps with fill_gaps=MAX_LENGTH (CLI --fill-gaps 0.5m)")
-
-
-class _DistanceError(Exception):
-    """A distance problem found in a block, raised once the rest of the file is known not
-    to hold a problem the whole read names first."""
-
-    def __init__(self, rank: int, problem: str, line: int) -> None:
-        super().__init__(problem)
-        self.rank, self.problem, self.line = rank, problem, line
 
 
 # --------------------------------------------------------------------------- reader
@@ -402,12 +230,12 @@ class ProfileReader:
         cb = comment.encode() if comment else b""
         with open(path, "rb") as fh:
             fh.seek(offset)
-            for block in _whole_line_blocks(fh, self._block_bytes):
+            for block in whole_line_blocks(fh, self._block_bytes):
                 if b"\r" in block and block.count(b"\r") != block.count(b"\r\n"):
                     raise InputFileError(path, "line breaks are lone carriage returns (\\r): the "
                                          "streaming reader needs \\n or \\r\\n; read it whole",
                                          line=line + block[: block.find(b"\r")].count(b"\n"))
-                rows, starts, ends = _data_lines(block, cb)
+                rows, starts, ends = data_lines(block, cb)
                 if rows.size:
                     for j in ((int(rows[0]), int(rows[-1])) if first_row is None
                               else (int(rows[-1]),)):
@@ -417,7 +245,7 @@ class ProfileReader:
                         last_row = row
                 n += int(rows.size)
                 line += block.count(b"\n")
-        self._last_line_no = line - 1 if _ends_with_newline(path) else line
+        self._last_line_no = line - 1 if ends_with_newline(path) else line
         if n == 0 or first_row is None or last_row is None:
             raise InputFileError(path, "no data lines")
         if n < 2:
@@ -469,7 +297,7 @@ class ProfileReader:
         with open(self.path, "rb") as fh:
             fh.seek(self._offset)
             self._pos = self._offset
-            self._outrank(_whole_line_blocks(fh, self._block_bytes), self._first_line, 1, None)
+            self._outrank(whole_line_blocks(fh, self._block_bytes), self._first_line, 1, None)
 
     def _parse_block(self, block: bytes, line: int) -> list[np.ndarray]:
         """Columns (one array per file column) of the data rows of a block of whole lines."""
@@ -541,13 +369,13 @@ class ProfileReader:
         with open(self.path, "rb") as fh:
             fh.seek(self._offset)
             self._pos = self._offset
-            blocks = _whole_line_blocks(fh, self._block_bytes)
+            blocks = whole_line_blocks(fh, self._block_bytes)
             for block in blocks:
                 cols = self._parse_block(block, line)
                 k = cols[0].size if cols else 0
 
                 def line_of(row: int, block: bytes = block, line: int = line) -> int:
-                    return line + int(_data_lines(block, cb)[0][row])
+                    return line + int(data_lines(block, cb)[0][row])
 
                 if k:
                     if seen + k > self.n_samples:
@@ -563,7 +391,7 @@ class ProfileReader:
                             x = x * lay["d_factor"]
                         try:
                             self._check_distances(x, prev_x, line_of)
-                        except _DistanceError as exc:
+                        except DistanceError as exc:
                             # the whole read names a problem of a line elsewhere first
                             self._outrank(blocks, line + block.count(b"\n"), exc.rank,
                                           float(x[-1]))
@@ -609,7 +437,7 @@ class ProfileReader:
         for block in blocks:
             cols = self._parse_block(block, line)  # raises a problem of a cell
             if later is None and cols and cols[0].size:
-                rows = _data_lines(block, cb)[0]
+                rows = data_lines(block, cb)[0]
                 x = cols[dcol]
                 bad = self._missing_distance(x) if rank >= 1 else -1
                 if bad >= 0:
@@ -620,7 +448,7 @@ class ProfileReader:
                     try:
                         self._check_distances(x, prev, lambda r, ln=line, rs=rows: ln + int(rs[r]),
                                               uniform=False)
-                    except _DistanceError as exc:
+                    except DistanceError as exc:
                         later = InputFileError(self.path, exc.problem, line=exc.line)
                     prev = float(x[-1])
             line += block.count(b"\n")
@@ -636,14 +464,14 @@ class ProfileReader:
         step = np.diff(xx)
         back = first_not_increasing(xx, step)
         if back is not None:
-            raise _DistanceError(1, back[1], line_of(back[0] - lead))
+            raise DistanceError(1, back[1], line_of(back[0] - lead))
         if not uniform:
             return
         dev = np.abs(step - self._mean)
         off = np.flatnonzero(dev > 1e-6 * self._mean)
         if off.size:
             i = int(off[0]) + 1
-            raise _DistanceError(
+            raise DistanceError(
                 2, f"irregular spacing ({float(step[i - 1]):.6g} m where the file averages "
                 f"{self._mean:.6g} m): the streaming reader needs a uniform grid; read it "
                 "whole and resample it (resample_dx=, CLI --resample DX)", line_of(i - lead))
@@ -678,54 +506,11 @@ class ProfileReader:
         from roadvib.io import erd
 
         head = self._head
-        nchan, npts, fmt = head["nchan"], head["npts"], head["format"]
-        if fmt != -1:
-            per = max(1, self._block_bytes // (nchan * fmt))
-            dtype = np.dtype(self._byteorder + erd._BIN_DTYPES[fmt])
-            with open(self._bin, "rb") as fh:
-                for i in range(0, npts, per):
-                    k = min(per, npts - i)
-                    raw = np.fromfile(fh, dtype=dtype, count=k * nchan)
-                    if raw.size != k * nchan:
-                        raise InputFileError(self._bin, "the file changed while it was read")
-                    yield self._scaled(np.ascontiguousarray(raw.reshape(k, nchan).T, dtype=float))
-            return
-        need = nchan * npts
-        seen = 0
-        carry = np.empty(0)
-        line = self._header_lines + 1
-        with open(self.path, "rb") as fh:
-            fh.seek(self._offset)
-            for block in _whole_line_blocks(fh, self._block_bytes):
-                flat = None
-                with warnings.catch_warnings():
-                    warnings.simplefilter("error")
-                    try:
-                        flat = np.fromstring(block, dtype=float, sep=" ")
-                    except Exception:
-                        flat = None
-                if flat is None or np.isinf(flat).any():
-                    try:
-                        text = block.decode("ascii")
-                    except UnicodeDecodeError as exc:
-                        raise InputFileError(self.path, "data section is not plain text",
-                                             line=line + block[: exc.start].count(b"\n")) from None
-                    rows = erd.parse_text_rows(text.splitlines(), line, nchan, self.path)
-                    flat = np.asarray(rows, dtype=float).ravel()
-                line += block.count(b"\n")
-                seen += flat.size
-                if seen > need:
-                    continue  # counted, not kept: the end says how many there are
-                vals = np.concatenate((carry, flat)) if carry.size else flat
-                m = vals.size // nchan
-                carry = vals[m * nchan :]
-                if m:
-                    yield self._scaled(np.ascontiguousarray(vals[: m * nchan].reshape(m, nchan).T))
-        if seen != need:
-            rows_n = seen // nchan
-            more = "truncated file?" if rows_n < npts else "extra data after the samples"
-            raise InputFileError(self.path, f"{rows_n} samples where the header says {npts} "
-                                 f"({more})")
+        for z in erd.iter_erd_blocks(self.path, nchan=head["nchan"], npts=head["npts"], fmt=head["format"],
+                                     offset=self._offset, header_lines=self._header_lines,
+                                     bin_path=self._bin if head["format"] != -1 else None,
+                                     byteorder=self._byteorder, block_bytes=self._block_bytes):
+            yield self._scaled(z)
 
     def _scaled(self, z: np.ndarray) -> np.ndarray:
         for k, (f, _) in enumerate(self._z_units):
@@ -738,7 +523,7 @@ class ProfileReader:
         """The profile as consecutive blocks ``(offset, elevations)``: index of the first
         sample and ``(n_tracks, k)`` elevations, m. The block holding the last sample comes
         only after the whole-file checks passed (see the module notes)."""
-        self._checks = _FileChecks(n=self.n_samples, dx=self.dx, start=self.start,
+        self._checks = FileChecks(n=self.n_samples, dx=self.dx, start=self.start,
                                    units=self.units, track_names=self.track_names,
                                    path=self.path, check_plausibility=self._plausibility,
                                    on_gaps=self._on_gaps)
@@ -848,15 +633,6 @@ class ProfileReader:
         for b0, blk in self.blocks():
             z[:, b0 : b0 + blk.shape[1]] = blk
         return self._profile(0, z)
-
-
-def _ends_with_newline(path: Path) -> bool:
-    with open(path, "rb") as fh:
-        fh.seek(0, 2)
-        if fh.tell() == 0:
-            return True
-        fh.seek(-1, 2)
-        return fh.read(1) in (b"\n", b"\r")
 
 
 def iter_profile_chunks(path: str | Path, chunk_samples: int | None = None, *,
