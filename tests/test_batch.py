@@ -449,9 +449,9 @@ def test_pool_workers_run_one_blas_thread(monkeypatch: pytest.MonkeyPatch) -> No
 
 def test_receptance_cache_gives_the_uncached_tables(survey: Path,
                                                     monkeypatch: pytest.MonkeyPatch) -> None:
-    """The receptance is solved once per vehicle and frequency grid of a file (the response
-    grid and one comfort grid per speed), not per segment and track; the memo of the
-    two-track path changes no bit of the tables."""
+    """The receptance is solved once per vehicle and frequency grid in a worker (the response
+    grid and one comfort grid per speed), not per segment and track, and not again for the
+    next file on the same grids; the memo changes no bit of the tables."""
     import roadvib.batch.compute as comp
     from roadvib.vehicle.base import VehicleModel
 
@@ -463,17 +463,25 @@ def test_receptance_cache_gives_the_uncached_tables(survey: Path,
         return solve(self, f, outputs)  # type: ignore[arg-type]
 
     monkeypatch.setattr(VehicleModel, "output_receptance", counted)
+    monkeypatch.setattr(comp, "_PREPARED", {})  # a fresh worker
     task = collect_inputs([survey])[0]
     cached = compute_file(task, load_config())
     n_cached = len(calls)
     calls.clear()
+    again = compute_file(task, load_config())  # the next file of the same worker
+    n_again = len(calls)
     monkeypatch.setattr(comp, "_cache_receptance", lambda model: model)
+    monkeypatch.setattr(comp, "_PREPARED", {})
     plain = compute_file(task, load_config())
+    n_plain = len(calls) - n_again
     assert cached.error is None and plain.error is None and cached.tables and plain.tables
+    assert again.tables
     for name in ("segments", "response"):
         assert cached.tables[name].equals(plain.tables[name]), name
+        assert again.tables[name].equals(plain.tables[name]), name
     # 3 full segments of 100 m x 2 tracks share one grid: 1 response + 2 speeds of comfort
-    assert n_cached == len(calls) == 1 + len(load_config().speeds_m_s)
+    assert n_cached == n_plain == 1 + len(load_config().speeds_m_s)
+    assert n_again == 0
 
 
 def test_stage_timings_are_reported_per_file(survey: Path) -> None:

@@ -36,6 +36,7 @@ one call (``road_axes=1``), the path of :func:`roadvib.response.spectral.respons
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 import traceback
@@ -134,9 +135,9 @@ def _cache_receptance(model: Any) -> Any:
     outputs.
 
     The receptance depends only on the vehicle and the frequencies (the speed enters
-    through the grid), and every full segment of a file has the same grid, so the response,
-    comfort and locate stages of a file solve it once per vehicle, speed and grid instead
-    of once per segment and track. A copy is returned each time, so callers see exactly
+    through the grid), and every full segment of the files of a survey has the same grid, so
+    the response, comfort and locate stages solve it once per worker, vehicle, speed and
+    grid instead of once per segment and track. A copy is returned each time, so callers see exactly
     what an uncached call gives.
     """
     solve = model.output_receptance
@@ -149,8 +150,51 @@ def _cache_receptance(model: Any) -> Any:
             memo[key] = solve(f, outputs)
         return memo[key].copy()
 
-    model.output_receptance = output_receptance  # this file's own instance
+    output_receptance.memo = memo  # type: ignore[attr-defined]
+    model.output_receptance = output_receptance  # this instance's own
     return model
+
+
+class _Prepared:
+    """What a batch computes from its configuration alone, kept by each worker process for
+    all the files it analyses: the vehicles (receptance memoised per frequency grid) and the
+    per-grid precomputations of the response and comfort stages (:class:`_Grid`,
+    :class:`~roadvib.response.comfort.SeatComfortRows`), keyed on the vehicle label and the
+    exact bytes of the grid. Files of one survey share a sample interval and segment length,
+    so their full segments share these grids; a file of another length adds its last
+    segment's grid. Bounded: cleared when it holds more than :attr:`max_grids` grids."""
+
+    max_grids = 64
+
+    def __init__(self, config: BatchConfig) -> None:
+        from roadvib.vehicle.library import vehicle_from_dict
+
+        self.models = {k: _cache_receptance(vehicle_from_dict(v)) for k, v in config.vehicle_specs.items()}
+        self.grids: dict[tuple[Any, ...], Any] = {}
+
+    def trim(self) -> None:
+        """Drop the grids (and the memoised receptances) when there are too many."""
+        memos = [getattr(model.output_receptance, "memo", {}) for model in self.models.values()]
+        if len(self.grids) > self.max_grids or any(len(m) > self.max_grids for m in memos):
+            self.grids.clear()
+            for memo in memos:
+                memo.clear()
+
+
+_PREPARED: dict[str, _Prepared] = {}
+
+
+def _prepared(config: BatchConfig) -> _Prepared:
+    """This process's :class:`_Prepared` of ``config`` (by its configuration hash; the last
+    few configurations are kept)."""
+    key = config.config_hash
+    prep = _PREPARED.get(key)
+    if prep is None:
+        if len(_PREPARED) >= 4:
+            _PREPARED.clear()
+        prep = _PREPARED[key] = _Prepared(config)
+    prep.trim()
+    return prep
 
 
 # ---------------------------------------------------------------------- checks
@@ -193,10 +237,9 @@ def _band_rms_mm(chunk: Profile, band_m: tuple[float, float], lo: np.ndarray, hi
                  ) -> np.ndarray:
     """RMS (mm) per track of the elevation band-passed to wavelengths ``band_m`` (m), over
     each segment ``[lo, hi)`` of ``chunk`` (zero-phase 4th-order Butterworth in space)."""
-    from scipy.signal import butter, sosfiltfilt
+    from scipy.signal import sosfiltfilt
 
-    nyq = 0.5 / chunk.dx
-    sos = butter(4, [1.0 / band_m[1] / nyq, 1.0 / band_m[0] / nyq], btype="bandpass", output="sos")
+    sos = _long_wave_sos(chunk.dx, band_m).copy()  # scipy wants it writable
     z = chunk.elevation - chunk.elevation.mean(axis=1, keepdims=True)
     zf = sosfiltfilt(sos, z, axis=1, padtype="odd", padlen=min(z.shape[1] - 1, 3 * round(band_m[1] / chunk.dx)))
     x = chunk.distance  # increasing: the samples with a - 1e-9 <= x < b - 1e-9 are a run
@@ -207,6 +250,17 @@ def _band_rms_mm(chunk: Profile, band_m: tuple[float, float], lo: np.ndarray, hi
         # column-major, as a boolean-mask copy ``zf[:, mask]`` is (the same summation order)
         out[:, j] = np.sqrt(np.mean(np.asfortranarray(zf[:, a:b]) ** 2, axis=1)) * 1e3
     return out
+
+
+@functools.lru_cache(maxsize=16)
+def _long_wave_sos(dx: float, band_m: tuple[float, float]) -> np.ndarray:
+    """The long-wave band-pass (4th-order Butterworth, second-order sections) for sample
+    interval ``dx`` (m) and wavelengths ``band_m`` (m): designed once per worker."""
+    from scipy.signal import butter
+
+    nyq = 0.5 / dx
+    sos = butter(4, [1.0 / band_m[1] / nyq, 1.0 / band_m[0] / nyq], btype="bandpass", output="sos")
+    return sos
 
 
 def _segment_spectra(chunk: Profile, config: BatchConfig, start: np.ndarray, end: np.ndarray
@@ -292,7 +346,8 @@ class _Tables:
     """The PSD tables (``n > 0``) of many segment tracks on one spatial-frequency grid, as
     :meth:`RoadSpectrum.from_spectrum` tabulates them (log-log interpolation), with
     :meth:`RoadSpectrum.temporal_psd` of all of them at once: the log of the tables, the
-    query points and the masks once, one :func:`numpy.interp` per table (the same values)."""
+    query points, their interval on the grid and the masks once for all tables (the
+    arithmetic of :func:`numpy.interp`, so the same values)."""
 
     tiny = 1e-300
 
@@ -310,6 +365,20 @@ class _Tables:
             self.logg = np.log(np.maximum(g, self.tiny))
             self.logn = np.log(self.n)
 
+    def _interp(self, xq: np.ndarray) -> np.ndarray:
+        """``numpy.interp(xq, logn, logg[t])`` for every table ``t`` at once, ``(tables,
+        *xq.shape)``; ``xq`` lies within ``[logn[0], logn[-1]]``."""
+        xp, fp = self.logn, self.logg
+        x = xq.ravel()
+        j = np.clip(np.searchsorted(xp, x, side="right") - 1, 0, xp.size - 2)
+        slope = (fp[:, 1:] - fp[:, :-1]) / (xp[1:] - xp[:-1])  # as numpy.interp's slopes
+        out = slope[:, j] * (x - xp[j]) + fp[:, j]
+        on_node = x == xp[j]
+        out[:, on_node] = fp[:, j[on_node]]
+        last = x == xp[-1]
+        out[:, last] = fp[:, -1:]
+        return out.reshape(fp.shape[0], *xq.shape)
+
     def temporal_psd(self, frequency_hz: np.ndarray, speed_m_s: float | np.ndarray) -> np.ndarray:
         """``S(f; V) = Gd(f/V)/V`` of every table, m²/Hz, shape ``(tables, *broadcast(f, V))``."""
         v = np.asarray(speed_m_s, dtype=float)
@@ -317,7 +386,7 @@ class _Tables:
         lo, hi = self.support
         with np.errstate(divide="ignore"):
             xq = np.log(np.clip(n_arr, lo, hi))
-        out = np.exp(np.stack([np.interp(xq, self.logn, lg) for lg in self.logg]))
+        out = np.exp(self._interp(xq))
         out = np.where((n_arr < lo) | (n_arr > hi), 0.0, out)
         return np.where(out <= self.tiny * 10, 0.0, out) / v
 
@@ -386,7 +455,10 @@ def _response(chunk: Profile, config: BatchConfig, models: dict[str, VehicleMode
                         psds = np.stack([roads[mem[i][0], mem[i][1], label].temporal_psd(f, vv) for i in idx])
                     else:
                         psds = tables[key].temporal_psd(f, vv)[idx]
-                    a_v, classes = comfort_mod.spectral_comfort_rows(model, f, vv, psds)
+                    ckey = ("comfort", label, f.tobytes(), float(vv))
+                    if ckey not in grids:
+                        grids[ckey] = comfort_mod.SeatComfortRows(model, f, vv)
+                    a_v, classes = grids[ckey](psds)
                     for i, a, c in zip(idx, a_v, classes, strict=True):
                         comfort[mem[i][0], mem[i][1], label, iv] = (float(a), c)
     timings["comfort"] = timings.get("comfort", 0.0) + time.perf_counter() - tc
@@ -526,9 +598,8 @@ def _analyse(profile: Profile, config: BatchConfig, task: FileTask, result: File
     cols.update(iri)
     cols.update({"rn": np.full(nseg, np.nan), "pi0_in_per_mi": np.full(nseg, np.nan),
                  "localized_roughness_events": np.zeros(nseg, np.int64)})
-    from roadvib.vehicle.library import vehicle_from_dict
-
-    models = {k: _cache_receptance(vehicle_from_dict(v)) for k, v in config.vehicle_specs.items()}
+    prep = _prepared(config)
+    models = prep.models
 
     lw = np.full((2, nseg), np.nan)
     aw_max = np.full(nseg, np.nan)
@@ -536,7 +607,7 @@ def _analyse(profile: Profile, config: BatchConfig, task: FileTask, result: File
     rows: dict[str, list[Any]] = {k: [] for k in RESPONSE_COLUMNS}
     loc_flag = np.zeros(nseg, bool)
     loc_wavelength = np.full(nseg, np.nan)
-    grids: dict[tuple[Any, ...], Any] = {}  # this file's per-grid precomputations
+    grids = prep.grids  # this worker's per-grid precomputations
     for sl, chunk in _chunks(profile, config, start, end):
         s0, s1 = start[sl], end[sl]
         staged("ride", partial(_ride, chunk, s0, s1, cols, sl))

@@ -72,6 +72,7 @@ __all__ = [
     "DEFAULT_SEATS",
     "Comfort",
     "SeatComfort",
+    "SeatComfortRows",
     "SeatPoint",
     "comfort_summary",
     "seat_axes",
@@ -540,6 +541,51 @@ def spectral_comfort(
     return comfort_summary(res, method="spectral", x_m={p.name: p.x_m for p in seats})
 
 
+class SeatComfortRows:
+    """The comfort value ``a_v`` of the reference seat for many road PSDs on one grid,
+    prepared once: the seat FRF, its ISO 2631-1 weightings and the pair products depend only
+    on the vehicle, the speed and the frequency grid (a batch evaluates every segment of
+    every file on the same grid with one instance).
+
+    Parameters
+    ----------
+    model
+        The vehicle.
+    frequency_hz
+        Frequency grid, Hz (> 0, increasing).
+    speed_m_s
+        Speed, m/s.
+    seats
+        Seat points (default the CG); the first is the reference point.
+
+    See Also
+    --------
+    spectral_comfort_rows : the one-call form.
+    """
+
+    def __init__(self, model: VehicleModel, frequency_hz: np.ndarray, speed_m_s: float, *,
+                 seats: Sequence[SeatPoint] = DEFAULT_SEATS) -> None:
+        if not seats:
+            raise ParameterError("seats", "at least one seat point is needed")
+        self.frequency_hz = np.asarray(frequency_hz, dtype=float)
+        f = self.frequency_hz
+        frf = FRF.from_model(model, f, np.array([float(speed_m_s)]), seat_outputs(model, seats))
+        self.axes = seat_axes(model, seats[0])
+        self.seat_frf = frf.combine(self.axes)
+        self.w2 = np.stack([weighting_squared(f, AXIS_WEIGHTING[axis]) for axis in self.axes])  # (axes, f)
+
+    def __call__(self, temporal_psds: np.ndarray) -> tuple[np.ndarray, list[str]]:
+        """``a_v`` (m/s², ``(rows,)``) and ISO 2631-1 Annex C label per row of the one-sided
+        temporal road PSDs ``temporal_psds`` (m²/Hz, ``(rows, f)``)."""
+        S = np.asarray(temporal_psds, dtype=float)
+        if S.ndim != 2 or S.shape[1] != self.frequency_hz.size:
+            raise ParameterError("temporal_psds",
+                                 f"PSDs of shape {S.shape} do not match {self.frequency_hz.size} frequencies")
+        a_w = band_rms(self.seat_frf, S, weighting=self.w2, road_axes=1)[:, :, 0].tolist()  # (rows, axes)
+        a_v = np.array([vibration_total_value(dict(zip(self.axes, row, strict=True))) for row in a_w])
+        return a_v, [comfort_class(float(a)) for a in a_v]
+
+
 def spectral_comfort_rows(
     model: VehicleModel,
     frequency_hz: np.ndarray,
@@ -554,7 +600,8 @@ def spectral_comfort_rows(
     and :func:`roadvib.response.power.band_rms` with each axis' ISO 2631-1 weighting) with
     all rows and all axes of the reference seat in one call of the kernel (``road_axes=1``
     and a weighting per axis): the seat FRF, its pair products and the weightings are formed
-    once for all rows (a batch: every segment of a file on the same grid). Per row the value
+    once for all rows (a batch: every segment of a file on the same grid;
+    :class:`SeatComfortRows` keeps them for more calls). Per row the value
     is ``spectral_comfort(model, f, V, psd, seats=seats).vibration_total_value_m_s2`` to
     round-off (the kernel's matrix product has more columns, the weighting is applied to
     the FRF's side of it).
@@ -580,19 +627,11 @@ def spectral_comfort_rows(
     classes : list of str
         Its ISO 2631-1 Annex C label per row.
     """
-    f = np.asarray(frequency_hz, dtype=float)
     S = np.asarray(temporal_psds, dtype=float)
+    f = np.asarray(frequency_hz, dtype=float)
     if S.ndim != 2 or S.shape[1] != f.size:
         raise ParameterError("temporal_psds", f"PSDs of shape {S.shape} do not match {f.size} frequencies")
-    if not seats:
-        raise ParameterError("seats", "at least one seat point is needed")
-    frf = FRF.from_model(model, f, np.array([float(speed_m_s)]), seat_outputs(model, seats))
-    axes = seat_axes(model, seats[0])
-    seat_frf = frf.combine(axes)
-    w2 = np.stack([weighting_squared(f, AXIS_WEIGHTING[axis]) for axis in axes])  # (axes, f)
-    a_w = band_rms(seat_frf, S, weighting=w2, road_axes=1)[:, :, 0].tolist()  # (rows, axes)
-    a_v = np.array([vibration_total_value(dict(zip(axes, row, strict=True))) for row in a_w])
-    return a_v, [comfort_class(float(a)) for a in a_v]
+    return SeatComfortRows(model, f, speed_m_s, seats=seats)(S)
 
 
 def time_comfort(
