@@ -253,3 +253,35 @@ def test_a_weighting_per_output_equals_each_output_with_its_own():
     np.testing.assert_allclose(band_rms(frf, csd[1], weighting=w2) ** 2, want, rtol=1e-10)
     with pytest.raises(ParameterError, match="weighting"):
         band_rms(frf, psd, weighting=w2[:2], road_axes=1)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_prepared_band_rms_is_band_rms_call_after_call(seed):
+    """BandRms keeps the pair products and phases between calls: every call (PSDs of one or
+    many roads, per-output or common weighting, a cross-spectral matrix) gives band_rms's bits,
+    and the RMS against the independent brute-force double sum integrated by trapezoids."""
+    from roadvib.response.power import BandRms
+
+    rng = np.random.default_rng(seed)
+    frf = random_frf(rng, lead=(2,))
+    f, v = frf.frequency_hz, frf.speeds_m_s
+    band = (np.maximum(v * 0.05, f[0]), np.minimum(v * 0.8, f[-1]))  # inside the grid
+    per_out = rng.uniform(0.1, 2.0, (len(frf.outputs), f.size))
+    common = rng.uniform(0.1, 2.0, f.size)
+    for weighting in (None, common, per_out):
+        prepared = BandRms(frf, band, weighting=weighting)
+        for _ in range(2):
+            many = rng.uniform(0.0, 1e-3, (5, v.size, f.size))
+            got = prepared(many, road_axes=1)
+            assert np.array_equal(got, band_rms(frf, many, band, weighting=weighting, road_axes=1))
+            one = rng.uniform(0.0, 1e-3, f.size)
+            assert np.array_equal(prepared(one), band_rms(frf, one, band, weighting=weighting))
+            csd = random_csd(rng, 2, v.size, f.size)
+            assert np.array_equal(prepared(csd), band_rms(frf, csd, band, weighting=weighting))
+    prepared = BandRms(frf, band)
+    S = rng.uniform(0.0, 1e-3, (v.size, f.size))
+    ref = brute_force_psd(frf, np.eye(2)[:, :, None, None] * S[None, None])
+    for iv in range(v.size):
+        want = np.sqrt([[trapezoid_on_band(f, ref[p, o, iv], band[0][iv], band[1][iv])
+                         for o in range(len(frf.outputs))] for p in range(2)])
+        np.testing.assert_allclose(prepared(S)[..., iv], want, rtol=1e-10)

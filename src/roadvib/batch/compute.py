@@ -28,7 +28,8 @@ track; the segments' spectra, their ISO 8608 fits, response and comfort values a
 evaluated together. The spectra and ISO 8608 fits are bit for bit those of
 :func:`roadvib.road.spectrum.psd` and :func:`roadvib.road.spectrum.classify` per segment;
 the response RMS and comfort go through the one power kernel
-(:func:`roadvib.response.power.band_rms`) with the PSDs of all segment tracks of a grid in
+(:func:`roadvib.response.power.band_rms`, prepared once per worker and grid as
+:class:`~roadvib.response.power.BandRms`) with the PSDs of all segment tracks of a grid in
 one call (``road_axes=1``), the path of :func:`roadvib.response.spectral.response` and
 :func:`roadvib.response.comfort.spectral_comfort` per segment, equal to them to round-off
 (one matrix product with more columns: ~1e-15 relative).
@@ -55,7 +56,7 @@ from roadvib.errors import AnalysisError, InputFileError, ParameterError, Roadvi
 from roadvib.profile import Profile
 from roadvib.response import comfort as comfort_mod
 from roadvib.response import spectral as resp_mod
-from roadvib.response.power import band_rms
+from roadvib.response.power import BandRms
 from roadvib.road import ride_quality as ride_mod
 from roadvib.road import roughness as rough
 from roadvib.road import spectrum as spec
@@ -335,11 +336,12 @@ class _Grid:
         self.f, self.v = f, v
         self.band_hz = (v * self.n1e, v * self.n2e)
         self.frf = FRF.from_model(model, f, v, outs)
+        self._rms = BandRms(self.frf, self.band_hz)
 
     def rms(self, S: np.ndarray) -> np.ndarray:
         """RMS ``(o, V)`` for the temporal road PSD ``S`` ``(V, f)`` on :attr:`f` (m²/Hz), as
         ``response(...).rms``; ``(R, o, V)`` for the PSDs of ``R`` roads ``(R, V, f)``."""
-        return band_rms(self.frf, S, self.band_hz, road_axes=np.ndim(S) - 2)
+        return self._rms(S, road_axes=np.ndim(S) - 2)
 
 
 class _Tables:

@@ -50,7 +50,7 @@ from typing import Any
 import numpy as np
 
 from roadvib.errors import ParameterError
-from roadvib.response.power import band_rms, clipped_trapezoid_weights
+from roadvib.response.power import BandRms, band_rms, clipped_trapezoid_weights
 from roadvib.results import concise_repr, records_frame
 from roadvib.standards.iso_2631_1 import (
     AXIS_WEIGHTING,
@@ -572,7 +572,8 @@ class SeatComfortRows:
         frf = FRF.from_model(model, f, np.array([float(speed_m_s)]), seat_outputs(model, seats))
         self.axes = seat_axes(model, seats[0])
         self.seat_frf = frf.combine(self.axes)
-        self.w2 = np.stack([weighting_squared(f, AXIS_WEIGHTING[axis]) for axis in self.axes])  # (axes, f)
+        w2 = np.stack([weighting_squared(f, AXIS_WEIGHTING[axis]) for axis in self.axes])  # (axes, f)
+        self._rms = BandRms(self.seat_frf, weighting=w2)
 
     def __call__(self, temporal_psds: np.ndarray) -> tuple[np.ndarray, list[str]]:
         """``a_v`` (m/s², ``(rows,)``) and ISO 2631-1 Annex C label per row of the one-sided
@@ -581,7 +582,7 @@ class SeatComfortRows:
         if S.ndim != 2 or S.shape[1] != self.frequency_hz.size:
             raise ParameterError("temporal_psds",
                                  f"PSDs of shape {S.shape} do not match {self.frequency_hz.size} frequencies")
-        a_w = band_rms(self.seat_frf, S, weighting=self.w2, road_axes=1)[:, :, 0].tolist()  # (rows, axes)
+        a_w = self._rms(S, road_axes=1)[:, :, 0].tolist()  # (rows, axes)
         a_v = np.array([vibration_total_value(dict(zip(self.axes, row, strict=True))) for row in a_w])
         return a_v, [comfort_class(float(a)) for a in a_v]
 

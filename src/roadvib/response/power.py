@@ -44,7 +44,7 @@ import numpy as np
 from roadvib.errors import ParameterError
 from roadvib.vehicle.frf import FRF
 
-__all__ = ["band_rms", "clipped_trapezoid_weights", "output_spectra"]
+__all__ = ["BandRms", "band_rms", "clipped_trapezoid_weights", "output_spectra"]
 
 
 def clipped_trapezoid_weights(f: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
@@ -208,36 +208,81 @@ def band_rms(
     (one call for all the segments of a file costs little more than one segment).
     Tracks given one PSD are uncorrelated. docs/method.md §3.
     """
-    from roadvib.vehicle import kernels  # numba: imported where used
+    return BandRms(frf, band_hz, weighting=weighting)(road_csd, road_axes=road_axes)
 
-    _, S, C = _road_input(frf, road_csd, road_axes)
-    f, v = frf.frequency_hz, frf.speeds_m_s
-    lo, hi = (f[0], f[-1]) if band_hz is None else band_hz
-    lo_v = np.broadcast_to(np.asarray(lo, dtype=float), v.shape)
-    hi_v = np.broadcast_to(np.asarray(hi, dtype=float), v.shape)
-    wq = clipped_trapezoid_weights(f, lo_v, hi_v)  # (V, f)
-    w2 = w2_out = None
-    if weighting is not None:
-        w2 = np.asarray(weighting, dtype=float)
-        if w2.shape == (len(frf.outputs), f.size):
-            w2, w2_out = None, w2
-        elif w2.shape != f.shape:
-            raise ParameterError("weighting", f"|W(f)|² of shape {w2.shape} for {f.size} frequencies "
-                                 f"(or {len(frf.outputs)} outputs x {f.size})")
-    Y = np.moveaxis(frf.receptance, -1, -3)  # (..., f, o, m)
-    if frf.kind == "inertance":
-        Y = Y * (frf.omega**2)[:, None, None]
-    w, x, groups = frf.omega, frf.input_offsets_m, frf.input_tracks
-    if C is None:
-        assert S is not None
-        W = S * wq  # (*R, V, f)
-        if w2 is not None:
-            W = W * w2
-        ms = kernels.weighted_power(Y, w, x, v, W, input_groups=groups, output_weights=w2_out)
-    else:
-        CW = C * wq  # (*R, g, g, V, f)
-        if w2 is not None:
-            CW = CW * w2
-        ms = kernels.weighted_power(Y, w, x, v, None, input_groups=groups, cross_weights=CW,
-                                    output_weights=w2_out)
-    return np.sqrt(np.maximum(ms, 0.0))
+
+class BandRms:
+    """:func:`band_rms` prepared for one FRF, band and weighting, to be called with many
+    roads one after the other (a batch: the segments of every file on the same grid).
+
+    The quadrature weights, the FRF's pair products ``Y_j Y_k*`` and the delay phases are
+    formed once (:class:`roadvib.vehicle.kernels.PowerPlan`, on the first call with a road
+    PSD); each call then costs the road's weight blocks and one matrix product. Results are
+    those of :func:`band_rms` bit for bit; :func:`band_rms` is this class called once.
+
+    Parameters
+    ----------
+    frf, band_hz, weighting
+        As :func:`band_rms`: the FRF (m/m, or its inertance), the integration limits (Hz,
+        numbers or one per speed) and an optional squared weighting ``(f,)`` or ``(o, f)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from roadvib.vehicle import load_vehicle
+    >>> from roadvib.vehicle.frf import FRF
+    >>> car = load_vehicle("barbosa2012")
+    >>> f = np.geomspace(0.5, 30.0, 400)
+    >>> rms = BandRms(FRF.from_model(car, f, np.array([20.0, 30.0]), ["heave_acceleration"]))
+    >>> [rms(np.full(f.size, s)).shape for s in (1e-5, 1e-4)]  # (outputs, speeds), m/s²
+    [(1, 2), (1, 2)]
+    """
+
+    def __init__(self, frf: FRF, band_hz: tuple[np.ndarray | float, np.ndarray | float] | None = None,
+                 *, weighting: np.ndarray | None = None) -> None:
+        f, v = frf.frequency_hz, frf.speeds_m_s
+        lo, hi = (f[0], f[-1]) if band_hz is None else band_hz
+        lo_v = np.broadcast_to(np.asarray(lo, dtype=float), v.shape)
+        hi_v = np.broadcast_to(np.asarray(hi, dtype=float), v.shape)
+        self.frf = frf
+        self.wq = clipped_trapezoid_weights(f, lo_v, hi_v)  # (V, f)
+        self.w2 = self.w2_out = None
+        if weighting is not None:
+            w2 = np.asarray(weighting, dtype=float)
+            if w2.shape == (len(frf.outputs), f.size):
+                self.w2_out = w2
+            elif w2.shape != f.shape:
+                raise ParameterError("weighting", f"|W(f)|² of shape {w2.shape} for {f.size} frequencies "
+                                     f"(or {len(frf.outputs)} outputs x {f.size})")
+            else:
+                self.w2 = w2
+        Y = np.moveaxis(frf.receptance, -1, -3)  # (..., f, o, m)
+        if frf.kind == "inertance":
+            Y = Y * (frf.omega**2)[:, None, None]
+        self.Y = Y
+        self._plan: object | None = None
+
+    def __call__(self, road_csd: np.ndarray, *, road_axes: int = 0) -> np.ndarray:
+        """``σ`` ``(*R, ..., o, V)`` of the road input ``road_csd`` (m²/Hz, a PSD or a track
+        cross-spectral matrix, with ``road_axes`` leading road axes), as :func:`band_rms`."""
+        from roadvib.vehicle import kernels  # numba: imported where used
+
+        frf = self.frf
+        _, S, C = _road_input(frf, road_csd, road_axes)
+        w, x, groups, v = frf.omega, frf.input_offsets_m, frf.input_tracks, frf.speeds_m_s
+        if C is None:
+            assert S is not None
+            W = S * self.wq  # (*R, V, f)
+            if self.w2 is not None:
+                W = W * self.w2
+            if self._plan is None:
+                self._plan = kernels.PowerPlan(self.Y, w, x, v, input_groups=groups,
+                                               output_weights=self.w2_out)
+            ms = self._plan(W)  # type: ignore[operator]
+        else:
+            CW = C * self.wq  # (*R, g, g, V, f)
+            if self.w2 is not None:
+                CW = CW * self.w2
+            ms = kernels.weighted_power(self.Y, w, x, v, None, input_groups=groups, cross_weights=CW,
+                                        output_weights=self.w2_out)
+        return np.sqrt(np.maximum(ms, 0.0))

@@ -17,10 +17,12 @@ the input columns, so it needs no new solve.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numba
 import numpy as np
 
-__all__ = ["delay_phases", "input_receptance", "output_receptance", "weighted_power"]
+__all__ = ["PowerPlan", "delay_phases", "input_receptance", "output_receptance", "weighted_power"]
 
 
 def _broadcast_batch(*arrays: np.ndarray) -> tuple[tuple[int, ...], list[np.ndarray]]:
@@ -343,46 +345,90 @@ def weighted_power(
         return by_road(acc, roads)
     if weights is None:
         raise ValueError("weights are needed unless cross_weights is given")
-    W = np.asarray(weights, dtype=float)
-    roads = W.shape[:-2]
-    Wr = np.broadcast_to(W, (*roads, nv, nf)).reshape(-1, nv, nf)  # (R, V, f)
-    nr = Wr.shape[0]
-    # every distinct offset difference between inputs on one track is one block of weights over
-    # frequency; the pair products of all input pairs are written next to each other so
-    # that the sum over pairs, frequencies, roads and the speed sweep is ONE matrix product
-    # (B·o, blocks·f) @ (blocks·f, R·V)
-    slots: dict[float, tuple[int, int]] = {}
-    pairs = []
-    for j in range(m):
-        for k in range(j, m):
-            if groups[j] != groups[k]:
-                continue
-            dx = float(x[j] - x[k])
-            if dx not in slots:
-                n_used = 2 * len(slots) - sum(1 for d in slots if d == 0.0)
-                slots[dx] = (n_used, -1 if dx == 0.0 else n_used + 1)
-            pairs.append((j, k, *slots[dx], 1.0 if j == k else 2.0))
-    if not pairs:
-        return np.zeros((*roads, *lead, no, nv))
-    n_blocks = max(max(r, i) for _, _, r, i, _ in pairs) + 1
-    # the weights of each block, stored as (R, V, blocks, f): every road's and speed's column
-    # of the product is a contiguous row here (the fills run along f)
-    blocks = np.empty((nr, nv, n_blocks, nf))
-    for dx, (r, i) in slots.items():
-        if i < 0:
-            blocks[:, :, r] = Wr
-        else:
-            theta = w[None, :] * dx / v[:, None]  # (V, f)
-            np.multiply(Wr, np.cos(theta), out=blocks[:, :, r])
-            np.multiply(Wr, np.sin(theta), out=blocks[:, :, i])
-    Yb = np.ascontiguousarray(Y, dtype=complex).reshape(-1, nf, no, m)
-    P = np.zeros((Yb.shape[0] * no, n_blocks * nf))
-    pj, pk, pr, pi_, pf = (np.array(c) for c in zip(*pairs, strict=True))
-    _pair_products(Yb, pj.astype(np.int64), pk.astype(np.int64), pr.astype(np.int64), pi_.astype(np.int64),
-                   pf.astype(float), P)
-    if output_weights is not None:
-        P.reshape(-1, no, n_blocks, nf)[...] *= np.asarray(output_weights, dtype=float)[None, :, None, :]
-    return by_road(P @ blocks.reshape(nr * nv, n_blocks * nf).T, roads)
+    plan = PowerPlan(Y, w, x, v, input_groups=groups, output_weights=output_weights)
+    return plan(weights)
+
+
+class PowerPlan:
+    """:func:`weighted_power` with uncorrelated tracks, prepared for one set of receptances,
+    speeds and output weights: the pair products ``Y_j Y_k*`` of all input pairs (the matrix
+    ``P``, ``(…·o, blocks·f)``) and the delay phases ``cos, sin(ω Δx/V)`` of each distinct
+    offset difference ``Δx`` are formed once; each call then builds the weight blocks of its
+    roads and does the one matrix product. The results are those of :func:`weighted_power`
+    bit for bit (the same operations in the same order).
+
+    Parameters
+    ----------
+    Y, omega, offsets_m, speeds_m_s, input_groups, output_weights
+        As :func:`weighted_power`.
+    """
+
+    def __init__(self, Y: np.ndarray, omega: np.ndarray, offsets_m: np.ndarray,
+                 speeds_m_s: np.ndarray, *, input_groups: np.ndarray | None = None,
+                 output_weights: np.ndarray | None = None) -> None:
+        w = np.asarray(omega, dtype=float)
+        x = np.asarray(offsets_m, dtype=float)
+        v = np.atleast_1d(np.asarray(speeds_m_s, dtype=float))
+        m = x.size
+        nf, nv = w.size, v.size
+        groups = np.zeros(m, dtype=int) if input_groups is None else np.asarray(input_groups)
+        self.lead, self.no, self.nf, self.nv = Y.shape[:-3], Y.shape[-2], nf, nv
+        # every distinct offset difference between inputs on one track is one block of weights
+        # over frequency; the pair products of all input pairs are written next to each other
+        # so that the sum over pairs, frequencies, roads and the speed sweep is ONE matrix
+        # product (B·o, blocks·f) @ (blocks·f, R·V)
+        slots: dict[float, tuple[int, int]] = {}
+        pairs = []
+        for j in range(m):
+            for k in range(j, m):
+                if groups[j] != groups[k]:
+                    continue
+                dx = float(x[j] - x[k])
+                if dx not in slots:
+                    n_used = 2 * len(slots) - sum(1 for d in slots if d == 0.0)
+                    slots[dx] = (n_used, -1 if dx == 0.0 else n_used + 1)
+                pairs.append((j, k, *slots[dx], 1.0 if j == k else 2.0))
+        self.empty = not pairs
+        if self.empty:
+            return
+        self.n_blocks = max(max(r, i) for _, _, r, i, _ in pairs) + 1
+        self.phases: list[tuple[int, int, Any, Any]] = []  # (r, i, cos, sin) per slot; None for Δx = 0
+        for dx, (r, i) in slots.items():
+            if i < 0:
+                self.phases.append((r, i, None, None))
+            else:
+                theta = w[None, :] * dx / v[:, None]  # (V, f)
+                self.phases.append((r, i, np.cos(theta), np.sin(theta)))
+        Yb = np.ascontiguousarray(Y, dtype=complex).reshape(-1, nf, self.no, m)
+        P = np.zeros((Yb.shape[0] * self.no, self.n_blocks * nf))
+        pj, pk, pr, pi_, pf = (np.array(c) for c in zip(*pairs, strict=True))
+        _pair_products(Yb, pj.astype(np.int64), pk.astype(np.int64), pr.astype(np.int64),
+                       pi_.astype(np.int64), pf.astype(float), P)
+        if output_weights is not None:
+            P.reshape(-1, self.no, self.n_blocks, nf)[...] *= np.asarray(output_weights, dtype=float)[None, :, None, :]
+        self.P = P
+
+    def __call__(self, weights: np.ndarray) -> np.ndarray:
+        """``Σ_f W |Σ_j Y_j e^{−iωx_j/V}|²`` for the weights ``W`` ``(V, f)``, ``(f,)`` or
+        ``(*R, V, f)`` (as :func:`weighted_power`); ``(*R, ..., o, V)``."""
+        W = np.asarray(weights, dtype=float)
+        roads = W.shape[:-2]
+        nv, nf, no, lead = self.nv, self.nf, self.no, self.lead
+        if self.empty:
+            return np.zeros((*roads, *lead, no, nv))
+        Wr = np.broadcast_to(W, (*roads, nv, nf)).reshape(-1, nv, nf)  # (R, V, f)
+        nr = Wr.shape[0]
+        # the weights of each block, stored as (R, V, blocks, f): every road's and speed's
+        # column of the product is a contiguous row here (the fills run along f)
+        blocks = np.empty((nr, nv, self.n_blocks, nf))
+        for r, i, cos, sin in self.phases:
+            if i < 0:
+                blocks[:, :, r] = Wr
+            else:
+                np.multiply(Wr, cos, out=blocks[:, :, r])
+                np.multiply(Wr, sin, out=blocks[:, :, i])
+        out = (self.P @ blocks.reshape(nr * nv, self.n_blocks * nf).T).reshape(*lead, no, -1, nv)
+        return np.moveaxis(out, -2, 0).reshape(*roads, *lead, no, nv)
 
 
 @numba.njit(cache=True)
