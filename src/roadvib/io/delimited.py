@@ -21,6 +21,7 @@ that names the file, line and problem.
 
 from __future__ import annotations
 
+import os
 import re
 from collections.abc import Sequence
 from pathlib import Path
@@ -53,6 +54,10 @@ _BRACKET_UNIT = re.compile(r"^(.*?)\s*[\[(]\s*([^\])]*?)\s*[\])]\s*$")
 _FAST_MIN_BYTES = 100_000
 """Files at least this big (bytes) try the pyarrow/numpy fast paths first; a file they
 cannot parse cleanly falls back to the line-by-line parser, which names the bad line."""
+_WHOLE_MAX_BYTES = 32 << 20
+"""Files up to this size (bytes) are read into memory once and parsed by the numba kernel
+(:func:`roadvib.io._numparse.parse_plain`) when they are plain numbers; bigger ones are
+streamed through pyarrow (memory at the size of the result)."""
 
 
 def _split_name_unit(name: str) -> tuple[str, str | None, bool]:
@@ -157,34 +162,60 @@ def sniff_delimited(
             "first_data_line": first_no, "n_columns": len(cells)}
 
 
-def _check_bytes(path: Path, ncol: int, delimiter: str | None) -> None:
+def _check_bytes(path: Path, ncol: int, delimiter: str | None, *, keep: bool = False
+                 ) -> bytes | None:
     """Refuse a file holding a NUL byte (binary data, naming its line) or ending in a cut
-    line: no final line break and a last line with missing trailing cells."""
-    line = 1
+    line: no final line break and a last line with missing trailing cells. ``keep``: return
+    the file's bytes when it is at most :data:`_WHOLE_MAX_BYTES` (read once for
+    :func:`_parse_bytes`), else ``None``."""
+    data: bytes | None = None
     with open(path, "rb") as fh:
-        while block := fh.read(16 << 20):
-            k = block.find(b"\0")
+        size = os.fstat(fh.fileno()).st_size
+        if keep and size <= _WHOLE_MAX_BYTES:
+            data = fh.read()
+            size = len(data)
+            k = data.find(b"\0")
             if k >= 0:
                 raise InputFileError(
                     path, "binary data: NUL byte (not a text profile, or a damaged file)",
-                    line=line + block.count(b"\n", 0, k))
-            line += block.count(b"\n")
-        size = fh.tell()
-        if size == 0:
-            return
-        fh.seek(max(0, size - 65536))
-        tail = fh.read()
-    if tail.endswith((b"\n", b"\r")):
-        return
+                    line=1 + data.count(b"\n", 0, k))
+            tail = data[-65536:]
+        else:
+            pos = 0
+            while block := fh.read(16 << 20):
+                k = block.find(b"\0")
+                if k >= 0:
+                    raise InputFileError(
+                        path, "binary data: NUL byte (not a text profile, or a damaged file)",
+                        line=_lines_before(path, pos + k))
+                pos += len(block)
+            size = fh.tell()
+            if size == 0:
+                return None
+            fh.seek(max(0, size - 65536))
+            tail = fh.read()
+    if not tail or tail.endswith((b"\n", b"\r")):
+        return data
     last = tail.rsplit(b"\n", 1)[-1].decode("utf-8", "replace").strip()
     if not last:
-        return
+        return data
     cells = _tokens(last, delimiter)
     if len(cells) < ncol or cells[-1] == "":
         what = f"{len(cells)} of {ncol} cells" if len(cells) < ncol else "its last cell empty"
         raise InputFileError(
             path, f"truncated last line {last[:40]!r} ({what}, no line break at the end): "
-            "the file was cut short", line=line)
+            "the file was cut short", line=_lines_before(path, size))
+    return data
+
+
+def _lines_before(path: Path, offset: int) -> int:
+    """Number (1-based) of the line holding byte ``offset`` of the file."""
+    line = 1
+    with open(path, "rb") as fh:
+        while offset > 0 and (block := fh.read(min(16 << 20, offset))):
+            line += block.count(b"\n")
+            offset -= len(block)
+    return line
 
 
 def _open_text(path: Path) -> Any:
@@ -270,6 +301,34 @@ def _count_lines(path: Path) -> int:
         while block := fh.read(16 << 20):
             n += block.count(b"\n")
     return n
+
+
+def _parse_bytes(data: bytes, info: dict[str, Any], decimal: str, dcol: int | None,
+                 tcols: list[int]) -> tuple[np.ndarray | None, np.ndarray] | None:
+    """Parse a whole file's bytes of plain numbers (no comment, blank or quoted lines, no
+    missing cells: :func:`roadvib.io._numparse.parse_plain`) into (distance, ``(n_tracks,
+    n)`` elevations), the same doubles as :func:`_parse_stream`; ``None`` for any other
+    text (then the general parsers read it)."""
+    delim = info["delimiter"]
+    header = info["header_line"]
+    if len(delim) != 1 or ord(delim) > 127 or info["first_data_line"] != (1 if header is None else 2):
+        return None
+    start = 0
+    if header is not None:
+        start = data.find(b"\n") + 1
+        if start == 0 or b'"' in data[:start]:
+            return None
+    from roadvib.io._numparse import data_rows, parse_plain
+
+    buf = np.frombuffer(data, np.uint8)
+    out = np.empty((int(info["n_columns"]), data_rows(buf, start)))
+    n = parse_plain(buf, start, ord(delim), ord(decimal), out)
+    if n != out.shape[1] or n < 2:
+        return None
+    x = out[dcol] if dcol is not None else None
+    k0 = tcols[0]
+    z = out[k0 : k0 + len(tcols)] if tcols == list(range(k0, k0 + len(tcols))) else out[tcols]
+    return x, z
 
 
 def _parse_stream(path: Path, info: dict[str, Any], decimal: str, dcol: int | None,
@@ -398,12 +457,13 @@ def _layout(
     path: Path, *, delimiter: str | None, decimal: str, comment: str, header: bool | None,
     distance_column: str | int | None, track_columns: Sequence[str | int] | None,
     track_names: Sequence[str] | None, distance_unit: str | None, elevation_unit: str | None,
-    dx: float | None, on_gaps: OnGaps,
+    dx: float | None, on_gaps: OnGaps, keep_bytes: bool = False,
 ) -> dict[str, Any]:
     """Resolve the layout of a delimited file from its first lines and the options:
     ``info`` (:func:`sniff_delimited`), ``names``, ``n_columns``, ``dcol``, ``tcols``,
-    ``tnames``, ``d_factor``, ``z_units`` (factor, unit) and ``meta``; shared by
-    :func:`read_delimited` and the streaming reader."""
+    ``tnames``, ``d_factor``, ``z_units`` (factor, unit), ``meta`` and ``data`` (the
+    file's bytes with ``keep_bytes`` when it is at most :data:`_WHOLE_MAX_BYTES`, else
+    ``None``); shared by :func:`read_delimited` and the streaming reader."""
     if decimal not in (".", ","):
         raise ParameterError("decimal", f"must be '.' or ',', got {decimal!r}")
     if delimiter is not None and (delimiter == decimal or len(delimiter) != 1):
@@ -419,7 +479,7 @@ def _layout(
         raise InputFileError(path, "not a text file (undecodable bytes)") from None
     names: list[str] | None = info["names"]
     ncol = int(info["n_columns"])
-    _check_bytes(path, ncol, info["delimiter"])
+    data = _check_bytes(path, ncol, info["delimiter"], keep=keep_bytes)
     parts = [_split_name_unit(n) for n in names] if names else [(f"c{i}", None, False) for i in range(ncol)]
     stems = [p[0] for p in parts]
 
@@ -487,7 +547,8 @@ def _layout(
         "original_units": {"distance": d_unit, **{t: u for t, (_, u) in zip(tnames, z_units, strict=True)}},
     }
     return {"info": info, "names": names, "n_columns": ncol, "dcol": dcol, "tcols": tcols,
-            "tnames": tnames, "d_factor": d_factor, "z_units": z_units, "meta": meta}
+            "tnames": tnames, "d_factor": d_factor, "z_units": z_units, "meta": meta,
+            "data": data}
 
 
 def read_delimited(
@@ -570,7 +631,7 @@ def read_delimited(
     lay = _layout(path, delimiter=delimiter, decimal=decimal, comment=comment, header=header,
                   distance_column=distance_column, track_columns=track_columns,
                   track_names=track_names, distance_unit=distance_unit,
-                  elevation_unit=elevation_unit, dx=dx, on_gaps=on_gaps)
+                  elevation_unit=elevation_unit, dx=dx, on_gaps=on_gaps, keep_bytes=True)
     info, ncol, dcol, tcols = lay["info"], lay["n_columns"], lay["dcol"], lay["tcols"]
     tnames, d_factor, z_units, meta = lay["tnames"], lay["d_factor"], lay["z_units"], lay["meta"]
 
@@ -578,8 +639,12 @@ def read_delimited(
     cols: list[np.ndarray] | None = None
     line_nos: np.ndarray | None = None
     streamed = None
-    big = path.stat().st_size >= _FAST_MIN_BYTES
-    if big and info["delimiter"] is not None:
+    data: bytes | None = lay.pop("data")
+    big = (len(data) if data is not None else path.stat().st_size) >= _FAST_MIN_BYTES
+    if big and data is not None and info["delimiter"] is not None:
+        streamed = _parse_bytes(data, info, decimal, dcol, tcols)
+    del data
+    if big and streamed is None and info["delimiter"] is not None:
         streamed = _parse_stream(path, info, decimal, dcol, tcols)
     if streamed is None and big:
         cols = _parse_fast(path, info, decimal)
