@@ -26,9 +26,10 @@ _MAX_MANTISSA = 2**53
 @njit(cache=True)
 def data_rows(buf, start):  # pragma: no cover - compiled
     """Lines of ``buf[start:]``: its line breaks, plus one when it ends without one."""
-    n = 0
-    for i in range(start, buf.size):
-        n += buf[i] == 10
+    n = np.int64(0)
+    b = buf[start:]
+    for i in range(b.size):  # written so that LLVM vectorises it
+        n += np.int64(b[i] == np.uint8(10))
     if buf.size > start and buf[buf.size - 1] != 10:
         n += 1
     return n

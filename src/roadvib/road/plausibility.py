@@ -319,10 +319,17 @@ def check_magnitudes(x: np.ndarray | None, z: np.ndarray, *, path: str | Path | 
         lo = np.fmin.reduce(z, axis=None) if z.size else np.nan
     n = z.shape[-1]
     idx = slope_pairs(n)
-    dz = [np.abs(row[idx + 1] - row[idx]) for row in z] if idx is not None else None
+    dz = None
     dxs = None
     if idx is not None:
-        dxs = x[idx + 1] - x[idx] if x is not None else np.full(idx.size, float(dx or 1.0))
+        if idx.size == n - 1:  # every pair: slices, the same differences
+            dz = [np.abs(row[1:] - row[:-1]) for row in z]
+            dxs = np.diff(x) if x is not None else None
+        else:
+            dz = [np.abs(row[idx + 1] - row[idx]) for row in z]
+            dxs = x[idx + 1] - x[idx] if x is not None else None
+        if dxs is None:
+            dxs = np.full(idx.size, float(dx or 1.0))
     judge_magnitudes(float(hi), float(lo), dz, dxs, path=path, units=units)
 
 
@@ -352,18 +359,33 @@ def judge_magnitudes(hi: float, lo: float, dz: Sequence[np.ndarray] | None,
     if dz is not None and dxs is not None:
         for k, d in enumerate(dz):
             ok = np.isfinite(d)
-            if ok.sum() < 2:
+            n_ok = int(np.count_nonzero(ok))
+            if n_ok < 2:
                 continue
-            slope = float(np.median(d[ok] / dxs[ok]))
-            if slope > MAX_MEDIAN_SLOPE:
+            ratio = d / dxs if n_ok == d.size else d[ok] / dxs[ok]
+            slope = _median_above(ratio, MAX_MEDIAN_SLOPE)
+            if slope is not None:
                 raise InputFileError(
                     path, f"track {k + 1}: elevation changes by a median {slope:.3g} m per metre "
                     f"between samples (declared unit {units[k]}): a road cannot be that steep; is "
                     "the elevation in mm? give elevation_unit='mm' (CLI --elevation-unit mm)"
                 )
-        dx = float(np.median(dxs))
-        if dx > MAX_PLAUSIBLE_DX:
+        dx = _median_above(dxs, MAX_PLAUSIBLE_DX)
+        if dx is not None:
             warnings.warn(
                 f"{path}: sample spacing {dx:g} m is coarse for a road profile; is the "
                 "distance unit right (distance_unit=)?", DataWarning, stacklevel=5,
             )
+
+
+def _median_above(v: np.ndarray, limit: float) -> float | None:
+    """``numpy.median(v)`` when it exceeds ``limit``, else ``None``. The median cannot
+    exceed ``limit`` when fewer than ``m - m // 2`` of the ``m`` values do (the middle
+    value, or both middle values, are then at most ``limit``; a ``NaN`` makes the median
+    ``NaN``, which exceeds nothing): one comparison pass decides, and the median (a
+    partition) is computed, as before, only for the message."""
+    m = v.size
+    if not m or int(np.count_nonzero(v > limit)) < m - m // 2:
+        return None
+    med = float(np.median(v))
+    return med if med > limit else None
