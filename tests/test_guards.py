@@ -490,3 +490,16 @@ def test_wheel_lift_off_warns_once_naming_the_output(capsys: pytest.CaptureFixtu
         assert main(["simulate", str(f), "--format", "json"], plain_warnings=True) == 0
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("roadvib: warning: ") and "tyre_load_ratio RMS" in err[0]
+
+
+def test_median_above_decides_as_the_median() -> None:
+    from roadvib.road.plausibility import _median_above
+
+    rng = np.random.default_rng(11)
+    for _ in range(3000):
+        m = int(rng.integers(1, 9))
+        v = rng.choice([0.25, 0.5, 0.5, 0.75, 1.0, np.nan], m) if rng.random() < 0.7 \
+            else rng.uniform(0, 1, m)
+        med = float(np.median(v))
+        got = _median_above(v, 0.5)
+        assert got == (med if med > 0.5 else None), v

@@ -213,3 +213,80 @@ def test_warnings_are_clean_for_good_file(tmp_path: Path) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         read_profile(f)
+
+
+def _plain_file(tmp_path: Path, rng: np.random.Generator, n: int, newline: str = "\n") -> tuple[Path, list[list[str]]]:
+    """A >= 100 kB CSV of plain decimals of varied length and sign; its cells as text."""
+    rows = []
+    walk = np.cumsum(rng.normal(0, 0.5, (n, 2)), axis=0) - 20.0  # mm
+    for i in range(n):
+        cells = [f"{0.025 * i:.3f}".rstrip("0").rstrip(".") or "0"]
+        cells += [f"{v:.{int(rng.integers(0, 9))}f}" for v in walk[i]]
+        rows.append(cells)
+    f = tmp_path / "plain.csv"
+    f.write_bytes(("distance_m,left_mm,right_mm" + newline
+                   + newline.join(",".join(r) for r in rows) + newline).encode())
+    assert f.stat().st_size >= dmod._FAST_MIN_BYTES
+    return f, rows
+
+
+@pytest.mark.parametrize("newline", ["\n", "\r\n"])
+def test_plain_kernel_gives_the_doubles_of_float(tmp_path: Path, newline: str) -> None:
+    # the numba kernel reads these files; every double is float() of its cell
+    rng = np.random.default_rng(17)
+    f, rows = _plain_file(tmp_path, rng, 8000, newline)
+    p = read_profile(f, check_plausibility=False)
+    ref = np.array([[float(r[k]) * 1e-3 for r in rows] for k in (1, 2)])
+    assert p.elevation.tobytes() == ref.tobytes()
+    assert p.start == 0.0 and p.dx == (float(rows[-1][0]) - 0.0) / (len(rows) - 1)
+
+
+@pytest.mark.parametrize(
+    "cell",
+    ["nan", "", "1e-3", '"1.5"', " 1.5", "+1.5", ".5", "1.2345678901234567", "-0"],
+)
+def test_cells_the_kernel_refuses_read_as_before(tmp_path: Path, cell: str) -> None:
+    # one unusual cell sends the file to the general parsers: same values as float()
+    rng = np.random.default_rng(4)
+    f, rows = _plain_file(tmp_path, rng, 6000)
+    rows[3000][1] = cell
+    f.write_text("distance_m,left_mm,right_mm\n" + "\n".join(",".join(r) for r in rows) + "\n")
+    p = read_profile(f, check_plausibility=False, on_gaps="keep")
+    tok = cell.strip().strip('"')
+    expect = float(tok) if tok not in ("", "nan") else np.nan
+    got = p.elevation[0, 3000] * 1e3
+    assert (np.isnan(got) and np.isnan(expect)) or got == pytest.approx(expect, rel=1e-15)
+    assert p.elevation[1].tobytes() == np.array([float(r[2]) * 1e-3 for r in rows]).tobytes()
+
+
+def test_parse_plain_kernel_refusals_and_values() -> None:
+    from roadvib.io._numparse import data_rows, parse_plain
+
+    def run(text: bytes, ncol: int = 2) -> tuple[int, np.ndarray]:
+        buf = np.frombuffer(text, np.uint8)
+        out = np.zeros((ncol, data_rows(buf, 0)))
+        return parse_plain(buf, 0, ord(","), ord("."), out), out
+
+    n, out = run(b"0,-0\n9007199254740992,0.1\n1.25,-3.000")
+    assert n == 3
+    assert out.tolist() == [[0.0, 9007199254740992.0, 1.25], [-0.0, 0.1, -3.0]]
+    assert np.signbit(out[1, 0])
+    for bad in (b"1,2\n\n3,4\n", b"1,2\n3\n", b"1,2,3\n", b"1,2\r3,4\n", b"1,9007199254740993\n",
+                b"1,0.12345678901234567\n", b"1,2 \n", b"1,-\n", b"1,2.\n"):
+        assert run(bad)[0] == -1, bad
+
+
+def test_nul_byte_and_cut_line_name_their_line_in_big_files(tmp_path: Path) -> None:
+    rng = np.random.default_rng(8)
+    f, rows = _plain_file(tmp_path, rng, 6000)
+    data = f.read_bytes()
+    at = data.index(b"\n", len(data) // 2) + 3  # inside line 1 + k
+    line = data.count(b"\n", 0, at) + 1
+    f.write_bytes(data[:at] + b"\0" + data[at + 1 :])
+    with pytest.raises(InputFileError, match="NUL byte") as ei:
+        read_profile(f)
+    assert ei.value.line == line
+    f.write_bytes(data + b"150.1,2")
+    with pytest.raises(InputFileError, match="truncated last line") as ei:
+        read_profile(f)
+    assert ei.value.line == len(rows) + 2
