@@ -8,8 +8,14 @@ Issue 17 item 5: the peak resident memory of a streaming read
 two-track file at 25 mm (4,000,001 samples per track) within 1.3x of the same read of a
 10 km file, for CSV, ERD text and ERD binary; the pieces hash the same as the whole read.
 
+Issue 17 (batch): :func:`roadvib.io.read_profile` of the batch benchmark's file (1 km, two
+tracks at 25 mm, CSV in mm, 40,001 samples a track) within 7 ms of CPU; ``--part parse``
+prints its breakdown (layout and byte checks, parse, plausibility checks, the rest) in CPU
+ms per file, with the pyarrow parsers on the same file for comparison.
+
 Run: ``python benchmarks/io.py [--samples 10000000] [--stream-km 10,100] [--dir /tmp]``
-(``--part read`` or ``--part stream`` for one half; ``--quick`` a tiny run for CI). Each
+(``--part read``, ``--part stream`` or ``--part parse`` for one part; ``--quick`` a tiny
+run for CI). Each
 read runs in a fresh subprocess so that its peak resident memory (VmHWM, from
 ``/proc/self/status``) can be measured; for the whole reads it is measured against the
 memory the process had before the read and tracemalloc's peak (numpy allocations) is
@@ -146,6 +152,78 @@ def stream_memory(work: Path, kms: list[float], dx: float) -> bool:
     return all_same
 
 
+def parse_breakdown(work: Path, repeats: int = 30) -> bool:
+    """CPU ms of reading one 1 km two-track 25 mm CSV (mm) and of its stages, best of
+    ``repeats``; returns whether the read meets the 7 ms target."""
+    import numpy as np
+    import pyarrow as pa
+    import pyarrow.csv as pcsv
+
+    from roadvib.io import delimited as dl
+    from roadvib.io import read_profile, write_profile
+    from roadvib.io._common import build_profile
+    from roadvib.profile import Profile
+    from roadvib.profile.generate import iso8608_profile
+    from roadvib.road.plausibility import check_magnitudes, check_roughness
+
+    dx = 0.025
+    tracks = [iso8608_profile(1000.0, dx, iso_class="B", seed=s).elevation[0] for s in (1, 2)]
+    f = work / "km.csv"
+    write_profile(Profile.from_arrays(np.vstack(tracks), dx, name="km"), f, elevation_unit="mm")
+
+    def cpu_ms(fn: Any) -> float:
+        fn()
+        best = float("inf")
+        for _ in range(repeats):
+            t = time.process_time()
+            fn()
+            best = min(best, time.process_time() - t)
+        return best * 1e3
+
+    opts: dict[str, Any] = {"delimiter": None, "decimal": ".", "comment": "#", "header": None,
+                            "distance_column": "auto", "track_columns": None,
+                            "track_names": None, "distance_unit": None, "elevation_unit": None,
+                            "dx": None, "on_gaps": "error"}
+    lay = dl._layout(f, keep_bytes=True, **opts)
+    info, dcol, tcols = lay["info"], lay["dcol"], lay["tcols"]
+    _, z = dl._parse_bytes(lay["data"], info, ".", dcol, tcols)  # type: ignore[misc]
+    z = z * 1e-3
+    units = ["mm", "mm"]
+    names = [f"c{i}" for i in range(3)]
+
+    def arrow_read() -> None:
+        pcsv.read_csv(f, read_options=pcsv.ReadOptions(skip_rows=1, column_names=names,
+                                                        use_threads=False),
+                      convert_options=pcsv.ConvertOptions(
+                          column_types={c: pa.float64() for c in names}))
+
+    rows = [
+        ("read_profile (all)", lambda: read_profile(f)),
+        ("  layout + byte checks", lambda: dl._layout(f, keep_bytes=True, **opts)),
+        ("  parse (numba kernel)", lambda: dl._parse_bytes(lay["data"], info, ".", dcol, tcols)),
+        ("  check_magnitudes", lambda: check_magnitudes(None, z, path=f, units=units, dx=dx)),
+        ("  check_roughness", lambda: check_roughness(z, dx, path=f, units=units,
+                                                      track_names=["left", "right"])),
+        ("  build_profile (checks included)",
+         lambda: build_profile(None, z.copy(), grid=(0.0, dx), path=f,
+                               track_names=["left", "right"], name="km", metadata={},
+                               resample_dx=None, fill_gaps=None, on_gaps="error",
+                               declared_units=units)),
+        ("  pyarrow stream parse (former path)",
+         lambda: dl._parse_stream(f, info, ".", dcol, tcols)),
+        ("  pyarrow.csv.read_csv, one thread", arrow_read),
+    ]
+    print(f"parse     : {f.stat().st_size / 1e6:.2f} MB, 2 x 40,001 samples; CPU ms per file, "
+          f"best of {repeats} (a shared machine inflates them)")
+    total = 0.0
+    for label, fn in rows:
+        ms = cpu_ms(fn)
+        total = ms if label.startswith("read_profile") else total
+        print(f"  {label:44s} {ms:7.2f} ms")
+    print(f"target    : read_profile <= 7 ms: {'ok' if total <= 7.0 else 'MISSED'}")
+    return total <= 7.0
+
+
 def _child(path: Path, mode: str) -> dict[str, float]:
     out = subprocess.run([sys.executable, "-c", CHILD, str(path), mode], check=True,
                          capture_output=True, text=True)
@@ -159,7 +237,7 @@ def main() -> None:
     ap.add_argument("--stream-km", default="10,100",
                     help="file lengths (km) of the streaming memory comparison")
     ap.add_argument("--stream-dx", type=float, default=0.025, help="spacing (m) of those files")
-    ap.add_argument("--part", choices=["all", "read", "stream"], default="all")
+    ap.add_argument("--part", choices=["all", "read", "stream", "parse"], default="all")
     ap.add_argument("--quick", action="store_true",
                     help="tiny run for CI: 200,000 samples, streaming 1 and 5 km")
     args = ap.parse_args()
@@ -167,6 +245,13 @@ def main() -> None:
     kms = [float(k) for k in args.stream_km.split(",")]
     if args.quick:
         n, kms = 200_000, [1.0, 5.0]
+    if args.part == "parse":
+        work = Path(tempfile.mkdtemp(prefix="roadvib-bench-", dir=args.dir))
+        try:
+            parse_breakdown(work)
+        finally:
+            shutil.rmtree(work, ignore_errors=True)
+        return
     if args.part == "stream":
         work = Path(tempfile.mkdtemp(prefix="roadvib-bench-", dir=args.dir))
         try:

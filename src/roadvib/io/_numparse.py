@@ -54,7 +54,7 @@ def parse_plain(buf, start, delim, dec, out):  # pragma: no cover - compiled
             if i < n and buf[i] == 45:  # '-'
                 neg = True
                 i += 1
-            m = 0
+            m = np.int64(0)
             nd = 0
             while i < n:
                 d = np.int64(buf[i]) - 48
