@@ -267,12 +267,13 @@ def test_parse_plain_kernel_refusals_and_values() -> None:
         out = np.zeros((ncol, data_rows(buf, 0)))
         return parse_plain(buf, 0, ord(","), ord("."), out), out
 
-    n, out = run(b"0,-0\n9007199254740992,0.1\n1.25,-3.000")
+    n, out = run(b"0,-0\r\n9007199254740992,0.1\n1.25,-3.000\n")
     assert n == 3
     assert out.tolist() == [[0.0, 9007199254740992.0, 1.25], [-0.0, 0.1, -3.0]]
     assert np.signbit(out[1, 0])
     for bad in (b"1,2\n\n3,4\n", b"1,2\n3\n", b"1,2,3\n", b"1,2\r3,4\n", b"1,9007199254740993\n",
-                b"1,0.12345678901234567\n", b"1,2 \n", b"1,-\n", b"1,2.\n"):
+                b"1,0.12345678901234567\n", b"1,2 \n", b"1,-\n", b"1,2.\n", b"1,2\r",
+                b"1,2", b"1,2\n3,"):
         assert run(bad)[0] == -1, bad
 
 

@@ -37,62 +37,67 @@ def data_rows(buf, start):  # pragma: no cover - compiled
 
 @njit(cache=True)
 def parse_plain(buf, start, delim, dec, out):  # pragma: no cover - compiled
-    """Parse ``buf[start:]`` (bytes as uint8) into ``out`` (``(n_columns, rows)``, one row
-    per column); the number of lines read, or ``-1`` when the text is not plain (see the
-    module) or holds more lines than ``out`` has room for."""
+    """Parse ``buf[start:]`` (bytes as uint8, the last a line break ``\\n``: it stops
+    every scan, so no byte is read past the end) into ``out`` (``(n_columns, rows)``, one
+    row per column); the number of lines read, or ``-1`` when the text is not plain (see
+    the module) or holds more lines than ``out`` has room for."""
     pow10 = _POW10
     ncol = out.shape[0]
     cap = out.shape[1]
     n = buf.size
+    if n == 0 or buf[n - 1] != 10:
+        return -1
+    last = ncol - 1
+    zero = np.uint8(48)
+    ten = np.uint8(10)
     i = start
     row = 0
     while i < n:
         if row >= cap:
             return -1
-        for col in range(ncol):
-            neg = False
-            if i < n and buf[i] == 45:  # '-'
-                neg = True
+        col = 0
+        while True:
+            c = buf[i]
+            neg = c == 45  # '-'
+            if neg:
                 i += 1
+                c = buf[i]
             m = np.int64(0)
-            nd = 0
-            while i < n:
-                d = np.int64(buf[i]) - 48
-                if d < 0 or d > 9:
-                    break
-                m = m * 10 + d
-                nd += 1
+            a = i
+            while np.uint8(c - zero) < ten:  # a digit (uint8 wraps below '0')
+                m = m * 10 + np.int64(c - zero)
                 i += 1
+                c = buf[i]
+            nd = i - a
             if nd == 0:
                 return -1
             e = 0
-            if i < n and buf[i] == dec:
+            if c == dec:
                 i += 1
-                while i < n:
-                    d = np.int64(buf[i]) - 48
-                    if d < 0 or d > 9:
-                        break
-                    m = m * 10 + d
-                    nd += 1
-                    e += 1
+                c = buf[i]
+                b = i
+                while np.uint8(c - zero) < ten:
+                    m = m * 10 + np.int64(c - zero)
                     i += 1
+                    c = buf[i]
+                e = i - b
                 if e == 0:
                     return -1
-            if nd > 18 or e > 22 or m > _MAX_MANTISSA:
+            if nd + e > 18 or e > 22 or m > _MAX_MANTISSA:
                 return -1
             v = m / pow10[e]
             out[col, row] = -v if neg else v
-            if col < ncol - 1:
-                if i >= n or buf[i] != delim:
-                    return -1
-                i += 1
-            elif i < n:
-                if buf[i] == 13:
-                    i += 1
-                    if i >= n or buf[i] != 10:
+            i += 1  # past the byte after the number
+            if col == last:
+                if c == 13:  # '\r\n'
+                    if buf[i] != 10:
                         return -1
-                elif buf[i] != 10:
+                    i += 1
+                elif c != 10:
                     return -1
-                i += 1
+                break
+            if c != delim:
+                return -1
+            col += 1
         row += 1
     return row

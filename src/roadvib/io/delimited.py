@@ -320,6 +320,8 @@ def _parse_bytes(data: bytes, info: dict[str, Any], decimal: str, dcol: int | No
             return None
     from roadvib.io._numparse import data_rows, parse_plain
 
+    if not data.endswith(b"\n"):  # the kernel needs a final line break
+        data += b"\n"
     buf = np.frombuffer(data, np.uint8)
     out = np.empty((int(info["n_columns"]), data_rows(buf, start)))
     n = parse_plain(buf, start, ord(delim), ord(decimal), out)
