@@ -291,3 +291,15 @@ def test_nul_byte_and_cut_line_name_their_line_in_big_files(tmp_path: Path) -> N
     with pytest.raises(InputFileError, match="truncated last line") as ei:
         read_profile(f)
     assert ei.value.line == len(rows) + 2
+
+
+def test_plain_kernel_columns_chosen_and_reordered(tmp_path: Path) -> None:
+    rng = np.random.default_rng(23)
+    f, rows = _plain_file(tmp_path, rng, 6000)
+    p = read_profile(f, track_columns=["right_mm", "left_mm"], check_plausibility=False)
+    assert p.track_names == ("right", "left")
+    ref = np.array([[float(r[k]) * 1e-3 for r in rows] for k in (2, 1)])
+    assert p.elevation.tobytes() == ref.tobytes()
+    q = read_profile(f, distance_column=None, dx=0.025, track_columns=[1],
+                     check_plausibility=False)
+    assert q.elevation.tobytes() == ref[1:].tobytes() and q.dx == 0.025

@@ -327,10 +327,10 @@ def _parse_bytes(data: bytes, info: dict[str, Any], decimal: str, dcol: int | No
     n = parse_plain(buf, start, ord(delim), ord(decimal), out)
     if n != out.shape[1] or n < 2:
         return None
-    x = out[dcol] if dcol is not None else None
-    k0 = tcols[0]
-    z = out[k0 : k0 + len(tcols)] if tcols == list(range(k0, k0 + len(tcols))) else out[tcols]
-    return x, z
+    if tcols == list(range(out.shape[0])):
+        return None, out
+    # a copy of the tracks: the profile does not keep the distance column alive
+    return (out[dcol] if dcol is not None else None), out[tcols]
 
 
 def _parse_stream(path: Path, info: dict[str, Any], decimal: str, dcol: int | None,
