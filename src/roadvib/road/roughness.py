@@ -60,6 +60,7 @@ __all__ = [
     "iri_filtered_slope",
     "iri_segments",
     "iri_segments_array",
+    "iri_warm_up_samples",
     "rectified_slope",
 ]
 
@@ -251,6 +252,8 @@ def iri_segments_array(
     *,
     segment_length: float = 100.0,
     lanes: int | None = None,
+    offset: int = 0,
+    total_samples: int | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     """IRI of consecutive fixed-length segments of one track (array kernel).
 
@@ -266,15 +269,33 @@ def iri_segments_array(
         Kernel choice for testing: ``1`` sequential, ``4`` four lock-step lanes with
         warm-up, ``None`` automatic (four lanes on long profiles). Results agree to
         round-off.
+    offset, total_samples
+        A window of a longer track: ``elevation`` holds samples ``offset …`` of a track of
+        ``total_samples`` samples (default: the whole track, ``offset = 0``), whose
+        segments are measured from its first sample. Only the segments of that track
+        whose slopes all lie in the window are returned; at ``offset = 0`` the car starts
+        from the ASTM initial state of the track (its 11 m slope, which the window must
+        hold), at ``offset > 0`` from the steady state of the window's first slope, and
+        the first :func:`iri_warm_up_samples` slopes of the window only warm it up (a
+        segment starting earlier is not returned). The values equal those of the whole
+        track to round-off (the state forgotten to 1e-18, as the four lanes do).
 
     Returns
     -------
     iri_m_per_km : numpy.ndarray
         IRI of each segment, m/km.
     start_m, end_m : numpy.ndarray
-        Segment bounds, m from the first sample (the last one clipped to the profile end).
+        Segment bounds, m from the first sample (the last one clipped to the profile end);
+        for a window, m from the first sample of the whole track.
     overall_m_per_km : float
-        IRI of the whole profile, m/km (mean over all slopes, not of segment values).
+        IRI of the whole profile, m/km (mean over all slopes, not of segment values); for
+        a window, the mean over the slopes of the segments returned (``nan`` if none).
+
+    Raises
+    ------
+    ParameterError
+        ``offset`` or ``total_samples`` that do not place the window in the track, or a
+        window at ``offset = 0`` shorter than the track's 11 m initial slope.
 
     Notes
     -----
@@ -285,6 +306,8 @@ def iri_segments_array(
     if lanes not in (None, 1, 4):
         raise ParameterError("lanes", f"must be 1, 4 or None, got {lanes!r}")
     st, pr, warm = _discrete(float(dx))
+    if offset != 0 or (total_samples is not None and total_samples != y.size):
+        return _window_segments(y, k, float(dx), segment_length, lanes, offset, total_samples)
     n_slopes = y.size - k
     edges = _segment_edges(n_slopes, dx, segment_length)
     lane_seg = _lanes(edges, warm, lanes)
@@ -297,6 +320,62 @@ def iri_segments_array(
     start_m = m * segment_length
     end_m = np.minimum((m + 1) * segment_length, length)
     return 1000.0 * sums / counts, start_m, end_m, 1000.0 * float(sums.sum()) / n_slopes
+
+
+def iri_warm_up_samples(dx: float) -> int:
+    """Slopes (samples) after which the golden car has forgotten its initial state at
+    sample interval ``dx`` (m): ``||ST^W|| < 1e-18``, about 391 m at any ``dx``.
+
+    A window of a profile (:func:`iri_segments_array` with ``offset``) needs this many
+    samples before its first segment to give the whole profile's values to round-off.
+    """
+    if not (np.isfinite(dx) and dx > 0):
+        raise ParameterError("dx", f"sample interval must be > 0 m, got {dx!r}")
+    return _discrete(float(dx))[2]
+
+
+def _window_segments(y: np.ndarray, k: int, dx: float, segment_length: float,
+                     lanes: int | None, offset: int, total_samples: int | None
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """:func:`iri_segments_array` of the window ``y`` = samples ``offset …`` of a track of
+    ``total_samples`` samples (see there)."""
+    n_total = y.size if total_samples is None else total_samples
+    if not (isinstance(offset, (int, np.integer)) and offset >= 0):
+        raise ParameterError("offset", f"must be an integer >= 0, got {offset!r}")
+    if not (isinstance(n_total, (int, np.integer)) and n_total >= offset + y.size):
+        raise ParameterError("total_samples", f"must be an integer >= offset + {y.size} "
+                             f"(the window's end), got {total_samples!r}")
+    st, pr, warm = _discrete(dx)
+    inv = 1.0 / (k * dx)
+    edges = _segment_edges(int(n_total) - k, dx, segment_length)  # the whole track's
+    if offset == 0:
+        i11 = e1926.initial_slope_samples(dx, int(n_total))
+        if i11 >= y.size:
+            raise ParameterError("elevation", f"a window at offset 0 must hold the 11 m initial "
+                                 f"slope ({i11 + 1} samples), got {y.size}")
+        s0 = (y[i11] - y[0]) / (i11 * dx)
+        first = 0
+    else:
+        s0 = (y[k] - y[0]) * inv  # the steady state of the first slope (as lanes 1-3 start)
+        first = offset + warm
+    m0 = int(np.searchsorted(edges, first, side="left"))
+    m1 = int(np.searchsorted(edges, offset + y.size - k, side="right")) - 1
+    seg_len = float(segment_length)
+    length = (int(n_total) - 1) * dx
+    if m1 <= m0:
+        empty = np.empty(0)
+        return empty, empty.copy(), empty.copy(), float("nan")
+    local = edges[m0 : m1 + 1] - offset
+    lead = int(local[0] > 0)  # slopes before the first segment: warm-up, dropped
+    if lead:
+        local = np.concatenate(([0], local))
+    lane_seg = _lanes(local, warm, lanes)
+    sums = segment_sums(y, k, inv, st, pr, np.array([s0, 0.0, s0, 0.0]), local, lane_seg, warm)[lead:]
+    counts = np.diff(local)[lead:]
+    m = np.arange(m0, m1)
+    start_m = m * seg_len
+    end_m = np.minimum((m + 1) * seg_len, length)
+    return 1000.0 * sums / counts, start_m, end_m, 1000.0 * float(sums.sum()) / int(counts.sum())
 
 
 def iri(elevation: np.ndarray | Sequence[float], dx: float) -> float:
