@@ -40,10 +40,11 @@ import math
 import time
 import traceback
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from functools import partial
-from typing import Any
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pyarrow as pa
@@ -62,6 +63,9 @@ from roadvib.road.input_spectrum import RoadSpectrum, check_band
 from roadvib.road.plausibility import check_iri_sampling
 from roadvib.vehicle.base import VehicleModel
 from roadvib.vehicle.frf import FRF
+
+if TYPE_CHECKING:
+    from roadvib.io.stream import ProfileReader
 
 __all__ = ["FileResult", "compute_file", "compute_files", "segment_grid"]
 
@@ -104,7 +108,8 @@ class FileResult:
     timings: dict[str, float] = field(default_factory=dict)
 
 
-def segment_grid(profile: Profile, segment_length: float) -> tuple[np.ndarray, np.ndarray]:
+def segment_grid(profile: Profile | ProfileReader, segment_length: float
+                 ) -> tuple[np.ndarray, np.ndarray]:
     """Segment bounds (m): ``[start + kL, min(start + (k+1)L, end)]`` covering the profile.
 
     A last piece shorter than one sample interval is dropped.
@@ -120,12 +125,21 @@ def window(profile: Profile, a: float, b: float) -> Profile:
     """The samples of ``profile`` with chainage in ``[a, b]`` (m), by index arithmetic: no
     temporaries of the profile's length (unlike :meth:`Profile.crop`, which builds the
     distance axis); only the window is copied."""
-    tol = 1e-9 * max(1.0, abs(profile.end))
-    i0 = max(0, math.ceil((a - profile.start - tol) / profile.dx))
-    i1 = min(profile.n_samples - 1, math.floor((b - profile.start + tol) / profile.dx))
+    i0, i1 = _index_range(profile, a, b)
     return Profile.from_arrays(profile.elevation[:, i0 : i1 + 1], profile.dx,
                                start=profile.start + i0 * profile.dx,
                                track_names=profile.track_names, name=profile.name)
+
+
+def _index_range(grid: Any, a: float, b: float) -> tuple[int, int]:
+    """First and last sample index of the chainage window ``[a, b]`` (m) of ``grid`` (a
+    :class:`Profile` or a :class:`~roadvib.io.stream.ProfileReader`: ``start``, ``dx``,
+    ``end``, ``n_samples``), the arithmetic of :func:`window` and of
+    :meth:`ProfileReader.windows <roadvib.io.stream.ProfileReader.windows>`."""
+    tol = 1e-9 * max(1.0, abs(grid.end))
+    i0 = max(0, math.ceil((a - grid.start - tol) / grid.dx))
+    i1 = min(grid.n_samples - 1, math.floor((b - grid.start + tol) / grid.dx))
+    return i0, i1
 
 
 def _cache_receptance(model: Any) -> Any:
@@ -431,15 +445,143 @@ def _locate(chunk: Profile, config: BatchConfig, models: dict[str, Any], start: 
     return flag, wavelength
 
 
-def _chunks(profile: Profile, config: BatchConfig, start: np.ndarray, end: np.ndarray):
-    """Yield ``(index_slice, chunk_profile)``: runs of whole segments with an overlap."""
+def _chunk_bounds(grid: Profile | ProfileReader, config: BatchConfig, start: np.ndarray,
+                  end: np.ndarray) -> Iterator[tuple[slice, float, float]]:
+    """Yield ``(index_slice, a, b)``: runs of whole segments and their window ``[a, b]``
+    (m), extended by the overlap on each side where the profile allows."""
     per = round(config.chunk_length_m / config.segment_length_m)
     overlap = 3.0 * config.bands.long_wave_m[1]
     for i0 in range(0, start.size, per):
         i1 = min(start.size, i0 + per)
-        a = max(profile.start, start[i0] - overlap)
-        b = min(profile.end, end[i1 - 1] + overlap)
-        yield slice(i0, i1), window(profile, a, b)
+        a = max(grid.start, start[i0] - overlap)
+        b = min(grid.end, end[i1 - 1] + overlap)
+        yield slice(i0, i1), a, b
+
+
+def _chunks(profile: Profile, config: BatchConfig, start: np.ndarray, end: np.ndarray
+            ) -> Iterator[tuple[slice, Profile]]:
+    """Yield ``(index_slice, chunk_profile)``: runs of whole segments with an overlap."""
+    for sl, a, b in _chunk_bounds(profile, config, start, end):
+        yield sl, window(profile, a, b)
+
+
+# ---------------------------------------------------------------------- streaming
+#: Files (with an ERD's binary data file) of at least this many bytes are read as a
+#: stream (:class:`~roadvib.io.stream.ProfileReader`) when the format and the read options
+#: allow it; smaller ones are read whole, which is faster (the stream scans the file once
+#: more and parses it block by block: ~1.4x the whole read's time, 12 km CSV). 16 MiB is
+#: about 13 km of a two-track 25 mm CSV (~1.2 MB/km), ~50 MB of whole-read temporaries.
+STREAM_MIN_BYTES = 16 << 20
+
+
+def _data_bytes(path: Path) -> int:
+    """Bytes of ``path`` and of an ERD's binary data file next to it (0 if unreadable)."""
+    total = 0
+    for p in (path, next((c for c in (path.with_name(path.name + ".bin"), path.with_suffix(".bin"))
+                          if c != path and c.is_file()), None)):
+        try:
+            total += p.stat().st_size if p is not None else 0
+        except OSError:
+            pass
+    return total
+
+
+def _streams(path: Path, fmt: str, options: dict[str, Any]) -> bool:
+    """Whether :func:`compute_file` reads ``path`` as a stream (see
+    :data:`STREAM_MIN_BYTES`): delimited or ERD, no resampling or gap filling, large."""
+    return (fmt in ("delimited", "erd") and "resample_dx" not in options
+            and "fill_gaps" not in options and _data_bytes(path) >= STREAM_MIN_BYTES)
+
+
+def _stream_pieces(reader: ProfileReader, config: BatchConfig, task: FileTask,
+                   start: np.ndarray, end: np.ndarray, timings: dict[str, float]
+                   ) -> Iterator[tuple[slice, Profile, Profile, int]]:
+    """Yield ``(index_slice, chunk, piece, offset)`` from the stream: ``chunk`` is the very
+    window :func:`_chunks` cuts from the whole profile, ``piece`` a window around it long
+    enough for the IRI of the chunk's segments (the warm-up of
+    :func:`~roadvib.road.roughness.iri_warm_up_samples` before them, unless the chunk
+    starts the profile, and the 250 mm average after them), ``offset`` the index of its
+    first sample in the file. A failure of the stream is the ``read`` stage's (the file
+    fails, whatever was computed from the earlier pieces)."""
+    from roadvib.standards.astm_e1926 import moving_average_samples
+
+    dx = reader.dx
+    overlap = 3.0 * config.bands.long_wave_m[1]
+    k = moving_average_samples(dx)
+    lead = max(overlap, (rough.iri_warm_up_samples(dx) + k + 2) * dx)
+    tail = max(overlap, (k + 2) * dx)
+    plan = []
+    for sl, a, b in _chunk_bounds(reader, config, start, end):
+        pa_ = reader.start if sl.start == 0 else max(reader.start, start[sl.start] - lead)
+        pb = min(reader.end, max(b, end[sl.stop - 1] + tail))
+        plan.append((sl, a, b, pa_, pb))
+    track = config.read.track
+
+    def pull(it: Iterator[Profile]) -> Profile | None:
+        t = time.perf_counter()
+        try:
+            return next(it, None)
+        except Exception as exc:
+            exc._roadvib_stage = "read"  # type: ignore[attr-defined]
+            raise
+        finally:
+            timings["read"] = timings.get("read", 0.0) + time.perf_counter() - t
+
+    pieces = reader.windows([(p[3], p[4]) for p in plan])
+    for sl, a, b, pa_, pb in plan:
+        piece = pull(pieces)
+        g0, g1 = _index_range(reader, pa_, pb)
+        if piece is None or piece.n_samples != g1 - g0 + 1:  # pragma: no cover
+            raise AnalysisError("the stream's pieces do not line up with the batch chunks")
+        if track is not None:
+            try:
+                piece = piece.select(track)
+            except Exception as exc:
+                exc._roadvib_stage = "read"  # type: ignore[attr-defined]
+                raise
+        if not np.all(np.isfinite(piece.elevation)):
+            _refuse_missing(task, config)
+        c0, c1 = _index_range(reader, a, b)
+        chunk = Profile.from_arrays(piece.elevation[:, c0 - g0 : c1 - g0 + 1], dx,
+                                    start=reader.start + c0 * dx, track_names=piece.track_names,
+                                    name=piece.name)
+        yield sl, chunk, piece, g0
+    if pull(pieces) is not None:  # pragma: no cover - the last piece ends the profile
+        raise AnalysisError("the stream's pieces do not line up with the batch chunks")
+
+
+def _refuse_missing(task: FileTask, config: BatchConfig) -> None:
+    """Raise the ``check`` stage's error of a file with missing samples, with the counts
+    of the whole file (read whole to count them)."""
+    from roadvib.io import detect_format, read_profile
+
+    try:
+        profile = read_profile(task.path, **config.read.reader_options(detect_format(task.path)))
+        if config.read.track is not None:
+            profile = profile.select(config.read.track)
+        _check(profile, config, task)
+    except Exception as exc:
+        exc._roadvib_stage = "check"  # type: ignore[attr-defined]
+        raise
+    raise AnalysisError("samples missing in the stream but not in the whole read")  # pragma: no cover
+
+
+def _iri_piece(piece: Profile, offset: int, n_total: int, config: BatchConfig, sl: slice,
+               vals: np.ndarray) -> None:
+    """IRI (m/km) of the left and right tracks of the segments ``sl`` into ``vals[:, sl]``
+    from a piece of the profile (samples ``offset …`` of ``n_total``), equal to the whole
+    tracks' (:func:`_iri`) to round-off."""
+    seg = config.segment_length_m
+    for t, z in enumerate(piece.elevation[:2]):
+        v, s_m, _, _ = rough.iri_segments_array(z, piece.dx, segment_length=seg, offset=offset,
+                                                total_samples=n_total)
+        m = np.rint(s_m / seg).astype(np.int64)
+        take = (m >= sl.start) & (m < sl.stop)
+        got = m[take]
+        short = got.size < sl.stop - sl.start and offset + piece.n_samples < n_total
+        if short or not np.array_equal(got, np.arange(sl.start, sl.start + got.size)):
+            raise AnalysisError("IRI segments do not line up with the batch segments")  # pragma: no cover
+        vals[t, got] = v[take]
 
 
 # ---------------------------------------------------------------------- the task
@@ -472,15 +614,26 @@ def compute_file(task: FileTask, config: BatchConfig) -> FileResult:
             from roadvib.io import detect_format, read_profile
 
             t1 = time.perf_counter()
-            profile = read_profile(task.path, **config.read.reader_options(detect_format(task.path)))
-            if config.read.track is not None:
-                profile = profile.select(config.read.track)
+            fmt = detect_format(task.path)
+            options = config.read.reader_options(fmt)
+            source: Profile | ProfileReader
+            if _streams(Path(task.path), fmt, options):
+                from roadvib.io.stream import ProfileReader
+
+                source = ProfileReader(task.path, format=fmt, **options)  # the layout only
+            else:
+                source = read_profile(task.path, **options)
+                if config.read.track is not None:
+                    source = source.select(config.read.track)
             t2 = time.perf_counter()
             result.timings["read"] = t2 - t1
             stage = "check"
-            _check(profile, config, task)
+            if isinstance(source, Profile):
+                _check(source, config, task)
+            else:  # missing samples are checked piece by piece
+                check_iri_sampling(source.dx, source.length, where=str(task.path))
             result.timings["check"] = time.perf_counter() - t2
-            tables = _analyse(profile, config, task, result)
+            tables = _analyse(source, config, task, result)
         result.warnings = sorted({f"{w.category.__name__}: {w.message}" for w in caught})
         result.tables = tables
     except Exception as exc:
@@ -504,9 +657,11 @@ def compute_files(tasks: list[FileTask], config: BatchConfig) -> list[FileResult
     return [compute_file(t, config) for t in tasks]
 
 
-def _analyse(profile: Profile, config: BatchConfig, task: FileTask, result: FileResult
-             ) -> dict[str, pa.Table]:
-    start, end = segment_grid(profile, config.segment_length_m)
+def _analyse(source: Profile | ProfileReader, config: BatchConfig, task: FileTask,
+             result: FileResult) -> dict[str, pa.Table]:
+    """The tables of one file: from a whole profile (IRI over whole tracks, then the chunk
+    windows) or from a stream (each chunk's IRI from a piece around it)."""
+    start, end = segment_grid(source, config.segment_length_m)
     nseg = start.size
     cols: dict[str, Any] = {}
 
@@ -522,8 +677,17 @@ def _analyse(profile: Profile, config: BatchConfig, task: FileTask, result: File
         finally:
             timings[name] = timings.get(name, 0.0) + time.perf_counter() - t
 
-    iri = staged("iri", lambda: _iri(profile, config, start))
-    cols.update(iri)
+    iri_vals = np.full((2, nseg), np.nan)  # streamed: filled chunk by chunk
+    pieces: Iterable[tuple[slice, Profile, Profile | None, int]]
+    if isinstance(source, Profile):
+        profile = source
+        cols.update(staged("iri", lambda: _iri(profile, config, start)))
+        pieces = ((sl, chunk, None, 0) for sl, chunk in _chunks(profile, config, start, end))
+    else:
+        cols.update({"iri_left_m_per_km": iri_vals[0], "iri_right_m_per_km": iri_vals[1],
+                     "iri_mri_m_per_km": None})
+        pieces = _stream_pieces(source, config, task, start, end, timings)
+    n_iri = 0  # tracks with an IRI (streamed)
     cols.update({"rn": np.full(nseg, np.nan), "pi0_in_per_mi": np.full(nseg, np.nan),
                  "localized_roughness_events": np.zeros(nseg, np.int64)})
     from roadvib.vehicle.library import vehicle_from_dict
@@ -537,8 +701,12 @@ def _analyse(profile: Profile, config: BatchConfig, task: FileTask, result: File
     loc_flag = np.zeros(nseg, bool)
     loc_wavelength = np.full(nseg, np.nan)
     grids: dict[tuple[Any, ...], Any] = {}  # this file's per-grid precomputations
-    for sl, chunk in _chunks(profile, config, start, end):
+    for sl, chunk, piece, offset in pieces:
         s0, s1 = start[sl], end[sl]
+        if piece is not None:
+            assert not isinstance(source, Profile)
+            n_iri = min(2, piece.n_tracks)
+            staged("iri", partial(_iri_piece, piece, offset, source.n_samples, config, sl, iri_vals))
         staged("ride", partial(_ride, chunk, s0, s1, cols, sl))
         vals = staged("long_wave", partial(_band_rms_mm, chunk, config.bands.long_wave_m, s0, s1))
         lw[: min(2, vals.shape[0]), sl] = vals[:2]  # left and right: the first two tracks
@@ -550,7 +718,9 @@ def _analyse(profile: Profile, config: BatchConfig, task: FileTask, result: File
         if config.locate.enabled:
             loc_flag[sl], loc_wavelength[sl] = staged("locate", partial(
                 _locate, chunk, config, models, s0, s1))
-        del chunk, spectra
+        del chunk, spectra, piece
+    if not isinstance(source, Profile):
+        cols["iri_mri_m_per_km"] = np.nanmean(iri_vals[:n_iri], axis=0)
     if "comfort" in timings:  # measured inside the response stage: report it apart
         timings["response"] -= timings["comfort"]
     t_tables = time.perf_counter()
@@ -570,7 +740,7 @@ def _analyse(profile: Profile, config: BatchConfig, task: FileTask, result: File
         cols["locate_wavelength_m"] = loc_wavelength
         cols["repair"] = cols["repair"] | loc_flag
 
-    date = task.date or str(profile.metadata.get("date", "") or "")
+    date = task.date or str(source.metadata.get("date", "") or "")
     labels = {"file": task.path, "route": task.route, "direction": task.direction, "date": date}
     seg = _table(labels, nseg, {
         "segment": pa.array(np.arange(nseg, dtype=np.int32)),
@@ -584,7 +754,7 @@ def _analyse(profile: Profile, config: BatchConfig, task: FileTask, result: File
         k: pa.array(v, types.get(k, pa.float64())) for k, v in rows.items()})
     mri = cols.get("iri_mri_m_per_km")
     result.stats.update({
-        "n_segments": nseg, "length_m": profile.length,
+        "n_segments": nseg, "length_m": source.length,
         "mean_iri_mri_m_per_km": None if mri is None else float(np.nanmean(mri)),
         "max_iri_mri_m_per_km": None if mri is None else float(np.nanmax(mri)),
         "n_repair_segments": int(np.count_nonzero(cols["repair"])),
