@@ -112,7 +112,7 @@ def test_a_whole_file_check_fails_the_file(tmp_path: Path, monkeypatch: pytest.M
     assert (stream.error["stage"], stream.error["message"]) == (whole.error["stage"], whole.error["message"])
 
 
-def test_missing_samples_named_as_whole(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_missing_samples_fail_as_whole(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     z = np.vstack([_track(100_001, 12), _track(100_001, 13)])
     z[:, 70_000:70_004] = np.nan
     f = write_profile(Profile.from_arrays(z, 0.025), tmp_path / "gap.erd")

@@ -14,12 +14,17 @@ The first two tracks are taken as left and right (a one-track profile has no rig
 columns' values: they are null, and the MRI is the left IRI). Spectral analyses (ISO 8608,
 response, comfort) need at least half a segment: a shorter last piece gets nulls there.
 
-Memory stays bounded on long files: IRI runs once over each track (a streaming kernel
-whose state is carried across segments, as ASTM E1926 asks), and everything else runs
-chunk by chunk (``chunk_length``, whole segments) on a window extended by an overlap of
-three times the longest wavelength of the long-wave band on each side, so that filters
-settle outside the segments they report on. Nothing but the small result tables leaves
-the worker.
+Memory stays bounded on long files: everything runs chunk by chunk (``chunk_length``,
+whole segments) on a window extended by an overlap of three times the longest wavelength
+of the long-wave band on each side, so that filters settle outside the segments they
+report on. A small file is read whole and its IRI runs once over each track (the state
+carried across segments, as ASTM E1926 asks). A large delimited or ERD file
+(:data:`STREAM_MIN_BYTES`) is read as a stream (:class:`~roadvib.io.stream.ProfileReader`,
+the same chunk windows bit for bit) and each chunk's IRI comes from a piece around it: the
+first from the ASTM initial state, the later ones after the golden car's warm-up
+(:func:`~roadvib.road.roughness.iri_warm_up_samples`, ~391 m), equal to the whole tracks'
+to round-off (~1e-15 relative). A failure in any piece fails the file (no rows). Nothing
+but the small result tables leaves the worker.
 
 Per file, everything that depends only on the vehicle, the speeds and a segment's
 frequency grid (the receptance, the response's frequency grid and band, the ISO 2631-1
@@ -493,8 +498,7 @@ def _streams(path: Path, fmt: str, options: dict[str, Any]) -> bool:
             and "fill_gaps" not in options and _data_bytes(path) >= STREAM_MIN_BYTES)
 
 
-def _stream_pieces(reader: ProfileReader, config: BatchConfig, task: FileTask,
-                   start: np.ndarray, end: np.ndarray, timings: dict[str, float]
+def _stream_pieces(reader: ProfileReader, config: BatchConfig, start: np.ndarray, end: np.ndarray, timings: dict[str, float]
                    ) -> Iterator[tuple[slice, Profile, Profile, int]]:
     """Yield ``(index_slice, chunk, piece, offset)`` from the stream: ``chunk`` is the very
     window :func:`_chunks` cuts from the whole profile, ``piece`` a window around it long
@@ -539,8 +543,6 @@ def _stream_pieces(reader: ProfileReader, config: BatchConfig, task: FileTask,
             except Exception as exc:
                 exc._roadvib_stage = "read"  # type: ignore[attr-defined]
                 raise
-        if not np.all(np.isfinite(piece.elevation)):
-            _refuse_missing(task, config)
         c0, c1 = _index_range(reader, a, b)
         chunk = Profile.from_arrays(piece.elevation[:, c0 - g0 : c1 - g0 + 1], dx,
                                     start=reader.start + c0 * dx, track_names=piece.track_names,
@@ -548,22 +550,6 @@ def _stream_pieces(reader: ProfileReader, config: BatchConfig, task: FileTask,
         yield sl, chunk, piece, g0
     if pull(pieces) is not None:  # pragma: no cover - the last piece ends the profile
         raise AnalysisError("the stream's pieces do not line up with the batch chunks")
-
-
-def _refuse_missing(task: FileTask, config: BatchConfig) -> None:
-    """Raise the ``check`` stage's error of a file with missing samples, with the counts
-    of the whole file (read whole to count them)."""
-    from roadvib.io import detect_format, read_profile
-
-    try:
-        profile = read_profile(task.path, **config.read.reader_options(detect_format(task.path)))
-        if config.read.track is not None:
-            profile = profile.select(config.read.track)
-        _check(profile, config, task)
-    except Exception as exc:
-        exc._roadvib_stage = "check"  # type: ignore[attr-defined]
-        raise
-    raise AnalysisError("samples missing in the stream but not in the whole read")  # pragma: no cover
 
 
 def _iri_piece(piece: Profile, offset: int, n_total: int, config: BatchConfig, sl: slice,
@@ -630,7 +616,7 @@ def compute_file(task: FileTask, config: BatchConfig) -> FileResult:
             stage = "check"
             if isinstance(source, Profile):
                 _check(source, config, task)
-            else:  # missing samples are checked piece by piece
+            else:  # the stream refuses gaps and infinite values itself (on_gaps="error")
                 check_iri_sampling(source.dx, source.length, where=str(task.path))
             result.timings["check"] = time.perf_counter() - t2
             tables = _analyse(source, config, task, result)
@@ -686,7 +672,7 @@ def _analyse(source: Profile | ProfileReader, config: BatchConfig, task: FileTas
     else:
         cols.update({"iri_left_m_per_km": iri_vals[0], "iri_right_m_per_km": iri_vals[1],
                      "iri_mri_m_per_km": None})
-        pieces = _stream_pieces(source, config, task, start, end, timings)
+        pieces = _stream_pieces(source, config, start, end, timings)
     n_iri = 0  # tracks with an IRI (streamed)
     cols.update({"rn": np.full(nseg, np.nan), "pi0_in_per_mi": np.full(nseg, np.nan),
                  "localized_roughness_events": np.zeros(nseg, np.int64)})
