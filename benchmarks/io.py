@@ -8,8 +8,15 @@ Issue 17 item 5: the peak resident memory of a streaming read
 two-track file at 25 mm (4,000,001 samples per track) within 1.3x of the same read of a
 10 km file, for CSV, ERD text and ERD binary; the pieces hash the same as the whole read.
 
+The same for a batch (``--part batch``): peak resident memory of
+:func:`roadvib.batch.compute_file` (default configuration) on a 100 km and a 10 km
+two-track 25 mm CSV as the batch reads them (the 100 km file as a stream), within 1.3x;
+the tables of the streamed and the whole read agree (IRI within 1e-12 relative, the rest
+equal).
+
 Run: ``python benchmarks/io.py [--samples 10000000] [--stream-km 10,100] [--dir /tmp]``
-(``--part read`` or ``--part stream`` for one half; ``--quick`` a tiny run for CI). Each
+(``--part read``, ``--part stream`` or ``--part batch`` for one part; ``--quick`` a tiny
+run for CI). Each
 read runs in a fresh subprocess so that its peak resident memory (VmHWM, from
 ``/proc/self/status``) can be measured; for the whole reads it is measured against the
 memory the process had before the read and tracemalloc's peak (numpy allocations) is
@@ -146,6 +153,112 @@ def stream_memory(work: Path, kms: list[float], dx: float) -> bool:
     return all_same
 
 
+BATCH_CHILD = r"""
+import json, sys, time
+def rss(key):
+    for line in open("/proc/self/status"):
+        if line.startswith(key):
+            return int(line.split()[1]) * 1024
+    return 0
+import pyarrow as pa, pyarrow.feather as feather
+from roadvib.batch import FileTask, compute_file, load_config
+from roadvib.batch import compute
+path, mode, out = sys.argv[1], sys.argv[2], sys.argv[3]
+if mode == "stream":
+    compute.STREAM_MIN_BYTES = 0
+elif mode == "whole":
+    compute.STREAM_MIN_BYTES = 1 << 62
+streamed = compute._streams(compute.Path(path), "delimited", {})
+config = load_config()
+base = rss("VmRSS:")
+t = time.perf_counter()
+res = compute_file(FileTask(path, "R"), config)
+dt = time.perf_counter() - t
+assert res.error is None, res.error
+for name, tab in res.tables.items():
+    feather.write_feather(tab, f"{out}-{name}.arrow")
+print(json.dumps({"seconds": dt, "streamed": streamed, "peak_rss": rss("VmHWM:"),
+                  "base_rss": base, "rows": res.tables["segments"].num_rows}))
+"""
+
+IRI_COLUMNS = ("iri_left_m_per_km", "iri_right_m_per_km", "iri_mri_m_per_km")
+
+
+def _batch_child(path: Path, mode: str, out: Path) -> dict[str, Any]:
+    got = subprocess.run([sys.executable, "-c", BATCH_CHILD, str(path), mode, str(out)],
+                         check=True, capture_output=True, text=True)
+    return json.loads(got.stdout.strip().splitlines()[-1])
+
+
+def _same_tables(a: Path, b: Path) -> tuple[bool, float]:
+    """Whether the tables written by two batch children agree: every column equal but the
+    IRI columns, within 1e-12 relative; and the IRI columns' largest relative difference."""
+    import numpy as np
+    import pyarrow.feather as feather
+
+    same, worst = True, 0.0
+    for name in ("segments", "response"):
+        x, y = (feather.read_table(f"{p}-{name}.arrow") for p in (a, b))
+        if x.column_names != y.column_names or x.num_rows != y.num_rows:
+            return False, float("inf")
+        for col in x.column_names:
+            if col in IRI_COLUMNS:
+                u, v = x[col].to_numpy(), y[col].to_numpy()
+                if not np.array_equal(np.isnan(u), np.isnan(v)):
+                    return False, float("inf")
+                ok = ~np.isnan(u)
+                d = float(np.max(np.abs(u[ok] - v[ok]) / np.abs(u[ok]), initial=0.0))
+                worst = max(worst, d)
+                same &= d <= 1e-12
+            else:
+                same &= x[col].equals(y[col])
+    return same, worst
+
+
+def batch_memory(work: Path, kms: list[float], dx: float) -> bool:
+    """Peak RSS of :func:`roadvib.batch.compute_file` (default configuration) on two-track
+    CSV files of the given lengths, each in a fresh process, as the batch reads them
+    (``auto``: whole below :data:`roadvib.batch.compute.STREAM_MIN_BYTES`, else streamed)
+    and the other way; returns whether the tables agree (IRI to 1e-12)."""
+    import numpy as np
+
+    from roadvib.batch import compute
+    from roadvib.io import write_profile
+    from roadvib.profile import Profile
+    from roadvib.profile.generate import iso8608_profile
+
+    print(f"batch     : compute_file on {' and '.join(f'{k:g} km' for k in kms)} two-track CSV "
+          f"at {dx * 1e3:g} mm (mm), default configuration; each in a fresh process; peak RSS "
+          f"= VmHWM; streamed from {compute.STREAM_MIN_BYTES / 2**20:g} MiB")
+    all_same = True
+    auto: dict[float, dict[str, Any]] = {}
+    for km in kms:
+        n = round(km * 1000 / dx) + 1
+        tracks = [iso8608_profile((n - 1) * dx, dx, iso_class="C", seed=s).elevation[0]
+                  for s in (1, 2)]
+        f = write_profile(Profile.from_arrays(np.vstack(tracks), dx, track_names=["left", "right"],
+                                              name="batch"), work / f"{km:g}km-batch.csv",
+                          elevation_unit="mm")
+        del tracks
+        runs = {mode: _batch_child(f, mode, work / f"{km:g}km-{mode}") for mode in ("auto", "stream", "whole")}
+        same, worst = _same_tables(work / f"{km:g}km-stream", work / f"{km:g}km-whole")
+        all_same &= same
+        auto[km] = runs["auto"]
+        print(f"  {km:6g} km ({n:,} samples/track, {f.stat().st_size / 1e6:4.0f} MB): "
+              + "; ".join(f"{m} {r['seconds']:6.2f} s, peak {r['peak_rss'] / 1e6:5.0f} MB"
+                          + (" (streamed)" if r["streamed"] else "")
+                          for m, r in runs.items())
+              + f"; stream == whole: {same} (IRI within {worst:.1e})")
+        for extra in work.glob(f"{km:g}km-*"):
+            extra.unlink()
+    lo, hi = auto[min(kms)], auto[max(kms)]
+    ratio = hi["peak_rss"] / lo["peak_rss"]
+    print(f"batch     : peak RSS {max(kms):g} km / {min(kms):g} km as the batch reads them: "
+          f"{ratio:.2f}x (target <= 1.3: {'ok' if ratio <= 1.3 else 'MISSED'}); tables of "
+          f"the stream == whole read: {all_same}")
+    return all_same
+
+
 def _child(path: Path, mode: str) -> dict[str, float]:
     out = subprocess.run([sys.executable, "-c", CHILD, str(path), mode], check=True,
                          capture_output=True, text=True)
@@ -159,7 +272,7 @@ def main() -> None:
     ap.add_argument("--stream-km", default="10,100",
                     help="file lengths (km) of the streaming memory comparison")
     ap.add_argument("--stream-dx", type=float, default=0.025, help="spacing (m) of those files")
-    ap.add_argument("--part", choices=["all", "read", "stream"], default="all")
+    ap.add_argument("--part", choices=["all", "read", "stream", "batch"], default="all")
     ap.add_argument("--quick", action="store_true",
                     help="tiny run for CI: 200,000 samples, streaming 1 and 5 km")
     args = ap.parse_args()
@@ -167,10 +280,11 @@ def main() -> None:
     kms = [float(k) for k in args.stream_km.split(",")]
     if args.quick:
         n, kms = 200_000, [1.0, 5.0]
-    if args.part == "stream":
+    if args.part in ("stream", "batch"):
         work = Path(tempfile.mkdtemp(prefix="roadvib-bench-", dir=args.dir))
         try:
-            if not stream_memory(work, kms, args.stream_dx):
+            run = stream_memory if args.part == "stream" else batch_memory
+            if not run(work, kms, args.stream_dx):
                 sys.exit(1)
         finally:
             shutil.rmtree(work, ignore_errors=True)
@@ -243,7 +357,8 @@ def main() -> None:
               f"{'ok' if ratio <= 2 else 'MISSED'}, CSV memory "
               f"{'ok' if results['CSV']['peak_rss_delta'] <= 3 * results['CSV']['final_bytes'] else 'MISSED'}")
         del prof
-        if args.part == "all" and not stream_memory(work, kms, args.stream_dx):
+        if args.part == "all" and not (stream_memory(work, kms, args.stream_dx)
+                                       and batch_memory(work, kms, args.stream_dx)):
             sys.exit(1)
     finally:
         shutil.rmtree(work, ignore_errors=True)
