@@ -473,10 +473,12 @@ def _chunks(profile: Profile, config: BatchConfig, start: np.ndarray, end: np.nd
 # ---------------------------------------------------------------------- streaming
 #: Files (with an ERD's binary data file) of at least this many bytes are read as a
 #: stream (:class:`~roadvib.io.stream.ProfileReader`) when the format and the read options
-#: allow it; smaller ones are read whole, which is faster (the stream scans the file once
-#: more and parses it block by block: ~1.4x the whole read's time, 12 km CSV). 16 MiB is
-#: about 13 km of a two-track 25 mm CSV (~1.2 MB/km), ~50 MB of whole-read temporaries.
-STREAM_MIN_BYTES = 16 << 20
+#: allow it; smaller ones are read whole, which costs less CPU (measured on two-track
+#: 25 mm CSV, one BLAS thread: the stream takes +7% CPU per file at 1 km, +14% at 12 km;
+#: it scans the file once more and parses it block by block), while the whole read's
+#: peak memory grows by only ~0.85 MB per km (359 MB at 10 km, 435 MB at 100 km, against
+#: 384 MB streamed). 64 MiB is about 55 km of such a file (~1.2 MB/km).
+STREAM_MIN_BYTES = 64 << 20
 
 
 def _data_bytes(path: Path) -> int:
