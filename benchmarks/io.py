@@ -207,7 +207,8 @@ def _same_tables(a: Path, b: Path) -> tuple[bool, float]:
                 if not np.array_equal(np.isnan(u), np.isnan(v)):
                     return False, float("inf")
                 ok = ~np.isnan(u)
-                d = float(np.max(np.abs(u[ok] - v[ok]) / np.abs(u[ok]), initial=0.0))
+                rel = np.abs(u[ok] - v[ok]) / np.abs(u[ok])
+                d = float(rel.max()) if rel.size else 0.0
                 worst = max(worst, d)
                 same &= d <= 1e-12
             else:
