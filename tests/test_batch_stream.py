@@ -53,17 +53,19 @@ def _assert_same_tables(whole: Any, stream: Any, *, iri_rtol: float = 1e-12) -> 
                 assert a[col].equals(b[col]), col
 
 
-@pytest.mark.parametrize("suffix, tracks, segment, chunk", [
-    (".csv", 2, "100m", "500m"),
-    (".erd", 2, "100m", "400m"),  # binary ERD (write_erd's default)
-    (".csv", 1, "0.1mi", "0.5mi"),  # a non-integer number of samples per segment
-    (".txt", 3, "100m", "300m"),  # whitespace columns; the first two tracks are reported
+@pytest.mark.parametrize("suffix, options, tracks, segment, chunk", [
+    (".csv", {"elevation_unit": "mm"}, 2, "100m", "500m"),
+    (".erd", {}, 2, "100m", "400m"),  # ERD text
+    (".erd", {"binary": True}, 2, "100m", "400m"),
+    (".csv", {}, 1, "0.1mi", "0.5mi"),  # a non-integer number of samples per segment
+    (".txt", {}, 3, "100m", "300m"),  # whitespace columns; the first two tracks are reported
 ])
 def test_stream_gives_the_whole_read(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, suffix: str,
-                                     tracks: int, segment: str, chunk: str) -> None:
+                                     options: dict[str, Any], tracks: int, segment: str,
+                                     chunk: str) -> None:
     n = 120_011  # 3 km and a bit: a partial last segment
     z = np.vstack([_track(n, 10 + k) for k in range(tracks)])
-    f = write_profile(Profile.from_arrays(z, 0.025, start=12.5), tmp_path / f"p{suffix}")
+    f = write_profile(Profile.from_arrays(z, 0.025, start=12.5), tmp_path / f"p{suffix}", **options)
     config = load_config(segment_length=segment, chunk_length=chunk)
     assert compute_mod._streams(f, "erd" if suffix == ".erd" else "delimited", {}) is False  # small
     whole, stream = _both(FileTask(str(f), "R"), config, monkeypatch)
