@@ -160,6 +160,59 @@ def test_four_lanes_match_plain_recursion_per_segment() -> None:
     np.testing.assert_allclose(seg4, want, rtol=1e-12)
 
 
+@pytest.mark.parametrize("lanes", [2, 3, 8, 32, 64])
+def test_simd_lanes_match_one_lane_on_any_length(lanes: int) -> None:
+    # short profiles (lanes start at the first sample), lengths not divisible by the lane
+    # count or the 64-step block, segments shorter and longer than a lane, 0.1 mi edges
+    rng = np.random.default_rng(20240 + lanes)
+    dx = 0.25
+    for n in (12, 777, 4001, 5003, 40001, 123457, 250001):
+        y = np.cumsum(np.cumsum(rng.standard_normal(n)) * 1e-4) * dx + 0.02 * dx * np.arange(n)
+        for seg_len in (7.0, 100.0, 160.9344, 5000.0):
+            one = roughness.iri_segments_array(y, dx, segment_length=seg_len, lanes=1)
+            got = roughness.iri_segments_array(y, dx, segment_length=seg_len, lanes=lanes)
+            np.testing.assert_allclose(got[0], one[0], rtol=1e-12, atol=0)
+            assert got[3] == pytest.approx(one[3], rel=1e-12)
+            np.testing.assert_array_equal(got[1], one[1])
+    # a slope base of ten samples (25 mm) and a profile long enough for every lane's warm-up
+    y = iso_road(256e-6, 30000.0, 0.025, seed=4)
+    one = roughness.iri_segments_array(y, 0.025, lanes=1)[0]
+    np.testing.assert_allclose(roughness.iri_segments_array(y, 0.025, lanes=lanes)[0], one,
+                               rtol=1e-12, atol=0)
+
+
+def test_lanes_cut_the_work_evenly() -> None:
+    dx = 0.025
+    _, _, warm = roughness._discrete(dx)
+    n = 10_000_000
+    edges = roughness._segment_edges(n, dx, 100.0)
+    cuts = roughness._lanes(edges, warm, None)
+    count = cuts.size - 1
+    assert count in (16, 32) and cuts[0] == 0 and cuts[-1] == n
+    assert np.all(np.isin(cuts, edges))  # 100 m segments: every lane starts at an edge
+    steps = np.diff(cuts) + np.r_[0, np.full(count - 1, warm)]
+    assert steps.max() - steps.min() <= 4000  # within one segment of 4000 samples
+    # 5 km segments (200,000 samples) are too long to cut at: lanes cut inside them
+    long = roughness._segment_edges(n, dx, 5000.0)
+    cuts = roughness._lanes(long, warm, 32)
+    steps = np.diff(cuts) + np.r_[0, np.full(31, warm)]
+    assert steps.max() - steps.min() <= steps.mean() / 32 + 1
+    assert not np.all(np.isin(cuts[1:-1], long))
+    assert roughness._lanes(edges[:11], warm, None).size == 2  # 1 km: one lane
+    assert roughness._lanes(edges[:11], warm, 8).size == 9  # asked for: eight lanes
+
+
+def test_non_finite_elevation_raises_with_lanes() -> None:
+    y = iso_road(64e-6, 2000.0, 0.25, seed=3)
+    for bad in (np.nan, np.inf):
+        z = y.copy()
+        z[5000] = bad
+        with pytest.raises(ParameterError, match="sample 5000"):
+            roughness.iri_segments_array(z, 0.25, lanes=8)
+        with pytest.raises(ParameterError, match="sample 5000"):
+            roughness.iri(z, 0.25)
+
+
 def test_segments_carry_state_and_any_length() -> None:
     dx = 0.05
     y = iso_road(64e-6, 1000.0, dx, seed=5)

@@ -7,14 +7,19 @@ Every kernel runs the exact discrete golden car of ASTM E1926 over the smoothed 
     z[j] = ST z[j-1] + PR s[j],   rs[j] = |z_0[j] - z_2[j]|
 
 :func:`segment_sums` returns the sum of ``rs`` over each segment of slope indices
-``[edges[i], edges[i+1])``. It splits the profile into four lanes at segment edges and
-advances the four lanes in lock step (four independent recursions the CPU overlaps).
-Each lane but the first starts ``warm`` samples before its first segment from the
-steady state of the local slope; the golden car forgets its initial state like
-``||ST^warm||``, which the caller makes smaller than 1e-18, so the lanes reproduce a
-single sequential recursion to round-off. The lock-step kernel lets LLVM fuse
-multiply-adds (``fastmath={"contract"}``, nothing else): results can differ from the
-sequential kernel in the last bits (~1e-16 relative), never more.
+``[edges[i], edges[i+1])``. It splits the profile into ``L`` lanes at given cuts and
+advances the lanes in lock step, lanes innermost: blocks of 64 steps of elevations are
+transposed into a ``(64 + k, L)`` buffer so that LLVM vectorises the lane loop (lanes in
+SIMD registers; the transpose is one read of ``y`` and a write into L1). Each lane but
+the first starts ``warm`` samples before its cut from the steady state of the local
+slope; the golden car forgets its initial state like ``||ST^warm||``, which the caller
+makes smaller than 1e-18, so the lanes reproduce a single sequential recursion to
+round-off. A lane that has reached the end of its part keeps stepping (discarding) until
+the last lane is done, which costs nothing in lock step. The lane kernel lets LLVM fuse
+multiply-adds (``fastmath={"contract"}``, nothing else, so every lane is the same
+recursion evaluated in the same order): results can differ from the sequential kernel
+in the last bits, amplified only by the cancellation in ``z_0 - z_2`` (measured <= 4e-13
+relative per segment on a rough random 10 M-sample profile).
 """
 
 from __future__ import annotations
@@ -22,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["gc_coefficients", "gc_step", "rs_series", "segment_sums", "steady_start"]
+__all__ = ["LANE_BLOCK", "gc_coefficients", "gc_step", "rs_series", "segment_sums", "steady_start"]
 
 
 @njit(inline="always")
@@ -77,103 +82,126 @@ def _advance1(y, k, inv, st, pr, z, p, m):  # pragma: no cover - compiled
     return acc
 
 
+LANE_BLOCK = 64  # steps per block of transposed elevations ((64 + k) x 32 lanes ~ 19 KiB)
+
+
 @njit(cache=True, fastmath={"contract"})
-def _advance4(y, k, inv, st, pr, zz, pos, m, run):  # pragma: no cover - compiled
-    """Advance four lanes ``zz[c]`` by ``m`` samples from ``pos[c]``; add sums to ``run``."""
-    c = gc_coefficients(st, pr)
-    a0, b0, c0, d0 = zz[0, 0], zz[0, 1], zz[0, 2], zz[0, 3]
-    a1, b1, c1, d1 = zz[1, 0], zz[1, 1], zz[1, 2], zz[1, 3]
-    a2, b2, c2, d2 = zz[2, 0], zz[2, 1], zz[2, 2], zz[2, 3]
-    a3, b3, c3, d3 = zz[3, 0], zz[3, 1], zz[3, 2], zz[3, 3]
-    q0, q1, q2, q3 = pos[0], pos[1], pos[2], pos[3]
-    r0 = 0.0
-    r1 = 0.0
-    r2 = 0.0
-    r3 = 0.0
+def _advance_lanes(yb, m, nl, k, inv, c, zs, run):  # pragma: no cover - compiled
+    """Advance ``nl`` lanes ``m`` steps; lane ``l`` reads elevations ``yb[t, l]``.
+
+    The lane loop is innermost over contiguous arrays (state ``zs`` (4, nl), elevations,
+    sums), so LLVM vectorises it (lanes in SIMD registers, no reassociation needed:
+    every lane is an independent recursion); ``contract`` lets it fuse multiply-adds.
+    The rectified slope of each step is added to ``run[l]``.
+    """
     for t in range(m):
-        a0, b0, c0, d0 = gc_step(c, a0, b0, c0, d0, y, q0 + t, k, inv)
-        a1, b1, c1, d1 = gc_step(c, a1, b1, c1, d1, y, q1 + t, k, inv)
-        a2, b2, c2, d2 = gc_step(c, a2, b2, c2, d2, y, q2 + t, k, inv)
-        a3, b3, c3, d3 = gc_step(c, a3, b3, c3, d3, y, q3 + t, k, inv)
-        r0 += abs(a0 - c0)
-        r1 += abs(a1 - c1)
-        r2 += abs(a2 - c2)
-        r3 += abs(a3 - c3)
-    zz[0, 0], zz[0, 1], zz[0, 2], zz[0, 3] = a0, b0, c0, d0
-    zz[1, 0], zz[1, 1], zz[1, 2], zz[1, 3] = a1, b1, c1, d1
-    zz[2, 0], zz[2, 1], zz[2, 2], zz[2, 3] = a2, b2, c2, d2
-    zz[3, 0], zz[3, 1], zz[3, 2], zz[3, 3] = a3, b3, c3, d3
-    run[0] += r0
-    run[1] += r1
-    run[2] += r2
-    run[3] += r3
+        for lane in range(nl):
+            s = (yb[t + k, lane] - yb[t, lane]) * inv
+            z0 = zs[0, lane]
+            z1 = zs[1, lane]
+            z2 = zs[2, lane]
+            z3 = zs[3, lane]
+            n0 = (c[0] * z0 + c[1] * z1) + (c[2] * z2 + c[3] * z3) + c[16] * s
+            n1 = (c[4] * z0 + c[5] * z1) + (c[6] * z2 + c[7] * z3) + c[17] * s
+            n2 = (c[8] * z0 + c[9] * z1) + (c[10] * z2 + c[11] * z3) + c[18] * s
+            n3 = (c[12] * z0 + c[13] * z1) + (c[14] * z2 + c[15] * z3) + c[19] * s
+            zs[0, lane] = n0
+            zs[1, lane] = n1
+            zs[2, lane] = n2
+            zs[3, lane] = n3
+            run[lane] += abs(n0 - n2)
 
 
 @njit(cache=True)
-def segment_sums(y, k, inv, st, pr, z_init, edges, lane_seg, warm):  # pragma: no cover
+def _load_block(y, pos, m, m_prev, k, nl, fresh, yb):  # pragma: no cover - compiled
+    """Transpose elevations: ``yb[r, l] = y[pos[l] + r]`` for ``r < m + k``.
+
+    Rows ``r < k`` of lanes not ``fresh`` are the last ``k`` rows of the previous block
+    of ``m_prev`` steps (moved, not read again).
+    """
+    for r in range(k):
+        for lane in range(nl):
+            yb[r, lane] = yb[r + m_prev, lane]
+    for lane in range(nl):
+        p = pos[lane]
+        r0 = 0 if fresh[lane] else k
+        for r in range(r0, m + k):
+            yb[r, lane] = y[p + r]
+        fresh[lane] = False
+
+
+@njit(cache=True)
+def segment_sums(y, k, inv, st, pr, z_init, edges, cuts, warm):  # pragma: no cover
     """Sum of rectified slope per segment of slope indices ``[edges[i], edges[i+1])``.
 
-    ``lane_seg`` holds the segment indices where lanes start (``[0, S]`` for one
-    lane, five entries for four lanes); ``warm`` is the warm-up length in samples.
+    ``cuts`` are the slope indices where lanes start, then the slope count (``[0, n]``
+    for one sequential lane, ``L + 1`` entries for ``L`` lanes); ``warm`` is the warm-up
+    length in samples. A lane that is done keeps stepping over data it discards until
+    every lane is done (lock-step costs a lane nothing extra; see the module docstring).
     """
     n_seg = edges.size - 1
-    sums = np.zeros(n_seg + 1)  # last entry collects the discarded warm-up
-    if lane_seg.size != 5:
+    n_slopes = edges[n_seg]
+    sums = np.zeros(n_seg)
+    nl = cuts.size - 1
+    if nl == 1:
         z = z_init.copy()
         for i in range(n_seg):
             sums[i] = _advance1(y, k, inv, st, pr, z, edges[i], edges[i + 1] - edges[i])
-        return sums[:n_seg]
-    pos = np.empty(4, np.int64)
-    seg = np.empty(4, np.int64)
-    ev = np.empty(4, np.int64)
-    run = np.zeros(4)
-    zz = np.empty((4, 4))
-    for c in range(4):
-        a = edges[lane_seg[c]]
+        return sums
+    c = gc_coefficients(st, pr)
+    pos = np.empty(nl, np.int64)
+    seg = np.empty(nl, np.int64)  # segment summed, -1 warm-up, -2 done
+    ev = np.empty(nl, np.int64)  # next sample where the lane changes segment
+    run = np.zeros(nl)
+    zs = np.empty((4, nl))
+    zl = np.empty(4)
+    yb = np.empty((LANE_BLOCK + k, nl))
+    fresh = np.ones(nl, np.bool_)
+    m = 0
+    for lane in range(nl):
+        a = cuts[lane]
         b = a - warm
-        if c == 0 or b <= 0:
+        if lane == 0 or b <= 0:
             b = 0
-            zz[c, :] = z_init
+            zl[:] = z_init
         else:
-            steady_start(y, b, k, inv, zz[c])
-        pos[c] = b
-        if b < a:
-            seg[c] = -1
-            ev[c] = a
-        else:
-            seg[c] = lane_seg[c]
-            ev[c] = edges[seg[c] + 1]
-    finished = False
-    while not finished:
-        m = ev[0] - pos[0]
-        for c in range(1, 4):
-            m = min(m, ev[c] - pos[c])
-        if m > 0:
-            _advance4(y, k, inv, st, pr, zz, pos, m, run)
-            for c in range(4):
-                pos[c] += m
-        for c in range(4):
-            if pos[c] == ev[c] and seg[c] < lane_seg[c + 1]:
-                idx = seg[c] if seg[c] >= 0 else n_seg
-                sums[idx] += run[c]
-                run[c] = 0.0
-                seg[c] = lane_seg[c] if seg[c] < 0 else seg[c] + 1
-                if seg[c] >= lane_seg[c + 1]:
-                    finished = True
+            steady_start(y, b, k, inv, zl)
+        zs[:, lane] = zl
+        pos[lane] = b
+        seg[lane] = -1
+        ev[lane] = a
+    running = nl
+    while running > 0:
+        for lane in range(nl):  # open the lanes' next segments
+            if pos[lane] == ev[lane]:
+                g = seg[lane]
+                if g >= 0:
+                    sums[g] += run[lane]
+                if g >= 0 and pos[lane] == cuts[lane + 1]:
+                    seg[lane] = -2
+                    ev[lane] = -1
+                    running -= 1
                 else:
-                    ev[c] = edges[seg[c] + 1]
-    for c in range(4):
-        z = zz[c].copy()
-        while seg[c] < lane_seg[c + 1]:
-            run[c] += _advance1(y, k, inv, st, pr, z, pos[c], ev[c] - pos[c])
-            pos[c] = ev[c]
-            idx = seg[c] if seg[c] >= 0 else n_seg
-            sums[idx] += run[c]
-            run[c] = 0.0
-            seg[c] = lane_seg[c] if seg[c] < 0 else seg[c] + 1
-            if seg[c] < lane_seg[c + 1]:
-                ev[c] = edges[seg[c] + 1]
-    return sums[:n_seg]
+                    g = np.searchsorted(edges, pos[lane], side="right") - 1 if g < 0 else g + 1
+                    seg[lane] = g
+                    ev[lane] = min(edges[g + 1], cuts[lane + 1])
+                run[lane] = 0.0
+        m_prev = m
+        m = LANE_BLOCK
+        for lane in range(nl):
+            if seg[lane] == -2:
+                run[lane] = 0.0
+                if pos[lane] + LANE_BLOCK > n_slopes:
+                    pos[lane] = 0  # any data in range: the result is discarded
+                    fresh[lane] = True
+            else:
+                m = min(m, ev[lane] - pos[lane])
+        if running > 0:
+            _load_block(y, pos, m, m_prev, k, nl, fresh, yb)
+            _advance_lanes(yb, m, nl, k, inv, c, zs, run)
+            for lane in range(nl):
+                pos[lane] += m
+    return sums
 
 
 @njit(cache=True)

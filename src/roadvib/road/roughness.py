@@ -45,7 +45,7 @@ import numpy as np
 from roadvib.errors import AnalysisError, ParameterError
 from roadvib.profile import Profile
 from roadvib.results import column_records, concise_repr, table_frame
-from roadvib.road._iri_kernels import rs_series, segment_sums
+from roadvib.road._iri_kernels import LANE_BLOCK, rs_series, segment_sums
 from roadvib.road._ride_kernels import continuous_rs, rs_series4, sliding_mean
 from roadvib.road.plausibility import check_iri_sampling
 from roadvib.standards import astm_e1926 as e1926
@@ -64,7 +64,12 @@ __all__ = [
 ]
 
 _WARMUP_DECAY = 1e-18
-_MIN_LANE_FACTOR = 8  # use four lanes only when the profile is >= 8 warm-ups long
+# lane steps per second of segment_sums by lane count (M/s; 10 M samples at 25 mm, one
+# core of the development machine, 2026-12-16; only the ratios matter). 64 lanes were
+# slower than 32 (the lane state no longer fits the registers' reach), so they are not offered
+_LANE_RATE = {1: 150.0, 2: 175.0, 4: 230.0, 8: 230.0, 16: 425.0, 32: 435.0}
+_MAX_LANES = 256
+_MIN_LANE_FACTOR = 8  # continuous IRI: four lanes only when the profile is >= 8 warm-ups long
 
 
 @lru_cache(maxsize=64)
@@ -126,15 +131,31 @@ def chord_track(elevation: np.ndarray | Sequence[float], dx: float, length: floa
     return y, h
 
 
-def _check(elevation: np.ndarray | Sequence[float], dx: float) -> tuple[np.ndarray, int]:
+def _check(
+    elevation: np.ndarray | Sequence[float], dx: float, *, finite: bool = True
+) -> tuple[np.ndarray, int]:
+    """Elevations and the slope base ``k`` (samples); ``finite=False`` leaves the check of
+    the values to the caller (a kernel whose sums turn non-finite, see ``_finite_sums``)."""
     y = track_elevations(elevation, dx)
     k = e1926.moving_average_samples(dx)
     if y.size < k + 2:
         raise AnalysisError(
             f"IRI needs at least {k + 2} samples at dx = {dx:g} m (250 mm average), got {y.size}"
         )
-    require_finite(y)
+    if finite:
+        require_finite(y)
     return y, k
+
+
+def _finite_sums(y: np.ndarray, sums: np.ndarray) -> None:
+    """Raise as :func:`require_finite` if ``y`` is not finite; ``sums`` from the kernel.
+
+    Every elevation enters some slope that is summed, and the golden car is stable, so a
+    non-finite elevation makes a sum non-finite: finite sums prove finite elevations
+    without a pass over ``y`` (10 M samples: 9 ms, a quarter of the IRI kernel's time).
+    """
+    if not np.isfinite(sums.sum()):
+        require_finite(y)
 
 
 def _initial_state(y: np.ndarray, dx: float) -> np.ndarray:
@@ -167,19 +188,42 @@ def _segment_edges(n_slopes: int, dx: float, segment_length: float) -> np.ndarra
 
 
 def _lanes(edges: np.ndarray, warm: int, lanes: int | None) -> np.ndarray:
-    n_seg = edges.size - 1
+    """Slope indices where the kernel's lanes start, then the slope count.
+
+    ``L`` lanes share the work evenly: lane 0 starts at the first slope, every other lane
+    ``warm`` samples before its first slope, so each lane steps ``(n + (L-1) warm) / L``
+    times. A cut moves to the nearest segment edge when that is within 1/64 of a lane
+    (lanes then change segment at the same steps, which keeps the lock-step blocks long;
+    segments too long for that are few per lane, so their edges end few blocks).
+    """
     n = int(edges[-1])
-    use4 = lanes == 4 or (lanes is None and n >= _MIN_LANE_FACTOR * warm and n_seg >= 8)
-    if not use4 or n_seg < 4:
-        return np.array([0, n_seg], dtype=np.int64)
-    # balance lock-step work: lane 0 has no warm-up, lanes 1-3 each run `warm` extra
-    target = (n + 3 * warm) / 4.0
-    cuts = [target, 2 * target - warm, 3 * target - 2 * warm]
-    idx = [int(np.clip(np.searchsorted(edges, c), 1, n_seg - 1)) for c in cuts]
-    lane_seg = np.array([0, *idx, n_seg], dtype=np.int64)
-    if np.any(np.diff(lane_seg) <= 0):
-        return np.array([0, n_seg], dtype=np.int64)
-    return lane_seg
+    count = _auto_lanes(n, warm) if lanes is None else lanes
+    if count == 1 or n < count * LANE_BLOCK:
+        return np.array([0, n], dtype=np.int64)
+    per = (n + (count - 1) * warm) / count
+    if per > 2 * warm:
+        exact = np.arange(1, count) * per - np.arange(count - 1) * warm
+    else:  # short profile: lanes whose warm-up would reach the start begin there exactly
+        per = n / count
+        exact = np.arange(1, count) * per
+    near = np.clip(np.searchsorted(edges, exact), 1, edges.size - 1)
+    near = np.where(exact - edges[near - 1] < edges[near] - exact, near - 1, near)
+    cuts = np.where(np.abs(edges[near] - exact) <= per / 64, edges[near], np.rint(exact))
+    cuts = np.concatenate(([0], cuts.astype(np.int64), [n]))
+    if np.any(np.diff(cuts) <= 0):
+        return np.array([0, n], dtype=np.int64)
+    return cuts
+
+
+def _auto_lanes(n: int, warm: int) -> int:
+    """The lane count of least modelled time ``(n + (L-1) warm) / rate(L)`` (1 if none wins)."""
+    best, best_time = 1, n / _LANE_RATE[1]
+    for count, rate in _LANE_RATE.items():
+        if count > 1 and (n + (count - 1) * warm) / count > 2 * warm:
+            time = (n + (count - 1) * warm) / rate
+            if time < best_time:
+                best, best_time = count, time
+    return best
 
 
 def rectified_slope(elevation: np.ndarray | Sequence[float], dx: float) -> np.ndarray:
@@ -263,9 +307,14 @@ def iri_segments_array(
     segment_length
         Segment length, m (100 m default; 160.9344 m for 0.1 mi).
     lanes
-        Kernel choice for testing: ``1`` sequential, ``4`` four lock-step lanes with
-        warm-up, ``None`` automatic (four lanes on long profiles). Results agree to
-        round-off.
+        Kernel choice, mainly for testing: ``1`` one sequential recursion; ``L`` (2 …
+        256) the profile split into ``L`` lanes that run in lock step in SIMD registers,
+        each but the first starting with a warm-up (fewer when the profile has fewer
+        than ``L`` blocks of 64 samples: then one lane); ``None`` automatic (the lane
+        count of least modelled time; at 25 mm one lane below 2.2 km, where the
+        warm-ups would cost more than the lanes save, 4 lanes from 2.2 km, 16 from
+        6.7 km, 32 from 260 km). Results agree with ``lanes=1`` to round-off (worst
+        measured 4e-13 relative per segment).
 
     Returns
     -------
@@ -281,16 +330,15 @@ def iri_segments_array(
     One pass over the data with the state carried across boundaries; see the module
     docstring for the slope-to-segment assignment.
     """
-    y, k = _check(elevation, dx)
-    if lanes not in (None, 1, 4):
-        raise ParameterError("lanes", f"must be 1, 4 or None, got {lanes!r}")
+    y, k = _check(elevation, dx, finite=False)
+    if lanes is not None and not (isinstance(lanes, int) and 1 <= lanes <= _MAX_LANES):
+        raise ParameterError("lanes", f"must be None or an integer 1 … {_MAX_LANES}, got {lanes!r}")
     st, pr, warm = _discrete(float(dx))
     n_slopes = y.size - k
     edges = _segment_edges(n_slopes, dx, segment_length)
-    lane_seg = _lanes(edges, warm, lanes)
-    sums = segment_sums(
-        y, k, 1.0 / (k * dx), st, pr, _initial_state(y, dx), edges, lane_seg, warm
-    )
+    cuts = _lanes(edges, warm, lanes)
+    sums = segment_sums(y, k, 1.0 / (k * dx), st, pr, _initial_state(y, dx), edges, cuts, warm)
+    _finite_sums(y, sums)
     counts = np.diff(edges)
     length = (y.size - 1) * dx
     m = np.arange(edges.size - 1)
@@ -321,7 +369,7 @@ def iri(elevation: np.ndarray | Sequence[float], dx: float) -> float:
     >>> round(iri(0.02 * x + 3.0, 0.25), 9)  # a constant grade is perfectly smooth
     0.0
     """
-    y, _ = _check(elevation, dx)
+    y, _ = _check(elevation, dx, finite=False)  # iri_segments_array checks the values
     length = (y.size - 1) * dx
     return iri_segments_array(y, dx, segment_length=length + dx)[3]
 
