@@ -5,7 +5,9 @@ samples/s of each method, the ratios, and the largest per-segment relative diffe
 to the plain exact recursion (sequential state-space loop, numba).
 
 Also the read-bandwidth limit of one pass over the same elevations (``y.sum()``) and
-the IRI rate as a fraction of it. Times are CPU times of this process (one core).
+the IRI rate as a fraction of it, and what bounds the kernel: its two parts measured
+alone (the SIMD lane arithmetic on data in L1, the transposing read of the profile).
+Times are CPU times of this process (one core).
 
 Run: ``python benchmarks/iri.py [n_samples] [--quick]`` (``--quick``: 400,000 samples).
 """
@@ -20,6 +22,7 @@ from scipy import signal
 
 from _timing import best_of
 from roadvib.road import roughness
+from roadvib.road._iri_kernels import LANE_BLOCK, _advance_lanes, _load_block, gc_coefficients
 from roadvib.standards import astm_e1926 as e1926
 
 DX = 0.025
@@ -65,40 +68,36 @@ def chain_probe(st, pr, n):  # pragma: no cover - compiled
     return z0 + z2
 
 
-@njit(cache=True, fastmath={"contract"})
-def lanes_probe(st, pr, n):  # pragma: no cover - compiled
-    """Four independent lanes of the recursion with the rectified-slope sum (the arithmetic
-    of the 4-lane kernel step for step: 16 multiply-adds, 4 input terms, 2 subtractions,
-    an abs and an add per lane), constant input, no memory traffic: the arithmetic
-    throughput of the kernel's step."""
-    a0 = b0 = c0 = d0 = 0.0
-    a1 = b1 = c1 = d1 = 1e-6
-    a2 = b2 = c2 = d2 = 2e-6
-    a3 = b3 = c3 = d3 = 3e-6
-    r0 = r1 = r2 = r3 = 0.0
-    s = 1e-3
-    for _ in range(n // 4):
-        a0, b0, c0, d0 = (st[0, 0] * a0 + st[0, 1] * b0 + st[0, 2] * c0 + st[0, 3] * d0 + pr[0] * s,
-                          st[1, 0] * a0 + st[1, 1] * b0 + st[1, 2] * c0 + st[1, 3] * d0 + pr[1] * s,
-                          st[2, 0] * a0 + st[2, 1] * b0 + st[2, 2] * c0 + st[2, 3] * d0 + pr[2] * s,
-                          st[3, 0] * a0 + st[3, 1] * b0 + st[3, 2] * c0 + st[3, 3] * d0 + pr[3] * s)
-        a1, b1, c1, d1 = (st[0, 0] * a1 + st[0, 1] * b1 + st[0, 2] * c1 + st[0, 3] * d1 + pr[0] * s,
-                          st[1, 0] * a1 + st[1, 1] * b1 + st[1, 2] * c1 + st[1, 3] * d1 + pr[1] * s,
-                          st[2, 0] * a1 + st[2, 1] * b1 + st[2, 2] * c1 + st[2, 3] * d1 + pr[2] * s,
-                          st[3, 0] * a1 + st[3, 1] * b1 + st[3, 2] * c1 + st[3, 3] * d1 + pr[3] * s)
-        a2, b2, c2, d2 = (st[0, 0] * a2 + st[0, 1] * b2 + st[0, 2] * c2 + st[0, 3] * d2 + pr[0] * s,
-                          st[1, 0] * a2 + st[1, 1] * b2 + st[1, 2] * c2 + st[1, 3] * d2 + pr[1] * s,
-                          st[2, 0] * a2 + st[2, 1] * b2 + st[2, 2] * c2 + st[2, 3] * d2 + pr[2] * s,
-                          st[3, 0] * a2 + st[3, 1] * b2 + st[3, 2] * c2 + st[3, 3] * d2 + pr[3] * s)
-        a3, b3, c3, d3 = (st[0, 0] * a3 + st[0, 1] * b3 + st[0, 2] * c3 + st[0, 3] * d3 + pr[0] * s,
-                          st[1, 0] * a3 + st[1, 1] * b3 + st[1, 2] * c3 + st[1, 3] * d3 + pr[1] * s,
-                          st[2, 0] * a3 + st[2, 1] * b3 + st[2, 2] * c3 + st[2, 3] * d3 + pr[2] * s,
-                          st[3, 0] * a3 + st[3, 1] * b3 + st[3, 2] * c3 + st[3, 3] * d3 + pr[3] * s)
-        r0 += abs(a0 - c0)
-        r1 += abs(a1 - c1)
-        r2 += abs(a2 - c2)
-        r3 += abs(a3 - c3)
-    return r0 + r1 + r2 + r3
+@njit(cache=True)
+def arithmetic_probe(nl, k, st, pr, n):  # pragma: no cover - compiled
+    """The lane kernel's arithmetic alone: ``n`` lane steps of ``nl`` SIMD lanes over one
+    block of elevations that stays in L1 (no reading of the profile)."""
+    yb = np.full((LANE_BLOCK + k, nl), 1e-3)
+    yb[k:] = 2e-3
+    c = gc_coefficients(st, pr)
+    zs = np.zeros((4, nl))
+    run = np.zeros(nl)
+    for _ in range(n // (LANE_BLOCK * nl)):
+        _advance_lanes(yb, LANE_BLOCK, nl, k, 40.0, c, zs, run)
+    return run.sum()
+
+
+@njit(cache=True)
+def transpose_probe(y, k, nl):  # pragma: no cover - compiled
+    """The lane kernel's reading alone: ``y`` cut into ``nl`` parts and transposed into
+    the ``(64 + k, nl)`` block, block after block (no arithmetic)."""
+    yb = np.empty((LANE_BLOCK + k, nl))
+    per = (y.size - k) // nl
+    pos = np.arange(nl) * per
+    fresh = np.ones(nl, np.bool_)
+    m_prev = 0
+    acc = 0.0
+    for _ in range(per // LANE_BLOCK):
+        _load_block(y, pos, LANE_BLOCK, m_prev, k, nl, fresh, yb)
+        m_prev = LANE_BLOCK
+        pos += LANE_BLOCK
+        acc += yb[0, 0]
+    return acc
 
 
 def lfilter_baseline(y: np.ndarray, dx: float, seg_len: float) -> np.ndarray:
@@ -141,6 +140,9 @@ def main(n: int = 10_000_000) -> None:
 
     _, t_rv, res = best_of(lambda: roughness.iri_segments_array(y, DX, segment_length=SEGMENT))
     seg = res[0]  # type: ignore[index]
+    warm = roughness._discrete(DX)[2]
+    cuts = roughness._lanes(roughness._segment_edges(n - k, DX, SEGMENT), warm, None)
+    nl = cuts.size - 1
     _, t_seq, res1 = best_of(
         lambda: roughness.iri_segments_array(y, DX, segment_length=SEGMENT, lanes=1)
     )
@@ -150,15 +152,22 @@ def main(n: int = 10_000_000) -> None:
     _, t_read, _ = best_of(lambda: y.sum(), repeats=5)
     chain_probe(st, pr, 10)
     _, t_chain, _ = best_of(lambda: chain_probe(st, pr, n), repeats=3)
-    lanes_probe(st, pr, 16)
-    _, t_lanes, _ = best_of(lambda: lanes_probe(st, pr, n), repeats=3)
+    steps = n - k + (nl - 1) * warm  # lane steps of the kernel, warm-ups included
+    arithmetic_probe(nl, k, st, pr, 10_000)
+    _, t_arith, _ = best_of(lambda: arithmetic_probe(nl, k, st, pr, steps), repeats=3)
+    transpose_probe(y[:100_000], k, nl)
+    _, t_tr, _ = best_of(lambda: transpose_probe(y, k, nl), repeats=3)
 
     def rel(a: np.ndarray) -> float:
         return float(np.max(np.abs(a - seg_pl) / np.abs(seg_pl)))
 
+    def ns(t: float) -> str:
+        return f"{t / n * 1e9:.2f} ns"
+
+    label = f"roadvib ({nl} SIMD lanes)"
     print(f"profile: {n:,} samples at {DX * 1000:g} mm ({n * DX / 1000:g} km), "
           f"{seg.size} segments of {SEGMENT:g} m, one core")
-    print(f"roadvib (4 lanes)      : {n / t_rv / 1e6:8.1f} M samples/s  ({t_rv * 1e3:7.1f} ms)")
+    print(f"{label:<23}: {n / t_rv / 1e6:8.1f} M samples/s  ({t_rv * 1e3:7.1f} ms)")
     print(f"roadvib (1 lane)       : {n / t_seq / 1e6:8.1f} M samples/s  ({t_seq * 1e3:7.1f} ms)")
     print(f"scipy.signal.lfilter   : {n / t_lf / 1e6:8.1f} M samples/s  ({t_lf * 1e3:7.1f} ms)")
     print(f"plain recursion (numba): {n / t_pl / 1e6:8.1f} M samples/s  ({t_pl * 1e3:7.1f} ms)")
@@ -166,23 +175,28 @@ def main(n: int = 10_000_000) -> None:
           f" {8 * n / t_read / 1e9:.1f} GB/s)")
     frac = t_read / t_rv
     print(f"roadvib / read limit   : {frac:6.1%}   (target >= 50 %) -> {'OK' if frac >= 0.5 else 'MISSED'}")
+    print(f"  per sample: kernel {ns(t_rv)}; its parts measured alone: lane arithmetic"
+          f" ({nl} lanes, data in L1, warm-ups included) {ns(t_arith)}, transposing read of the"
+          f" profile {ns(t_tr)}; y.sum() {ns(t_read)}; one lane's dependency chain"
+          f" {ns(t_chain)} a step")
     if frac < 0.5:
-        per = t_rv / n * 1e9
-        print(f"  bound: {per:.2f} ns per sample against {t_read / n * 1e9:.2f} ns to read it; the 4-state"
-              f" recursion alone (one lane, no memory) takes {t_chain / n * 1e9:.2f} ns per step,"
-              f" {t_chain / n / 4 * 1e9:.2f} ns per sample if 4 lanes overlap perfectly:")
-        print(f"  the same arithmetic in 4 lanes without any memory traffic takes {t_lanes / n * 1e9:.2f} ns per"
-              f" sample ({t_lanes / t_rv:.0%} of the kernel's time): the kernel is bound by the"
-              " throughput of its scalar floating-point arithmetic (about 22 operations a sample),"
-              " not by reading and not by the dependency chain")
+        rest = t_rv - t_arith - t_tr
+        print(f"  bound: arithmetic {t_arith / t_rv:.0%} + transposing read {t_tr / t_rv:.0%} of the time"
+              f" (rest {rest / t_rv:.0%}: blocks, events, checks): the lanes run 4 to a 256-bit register"
+              " (LLVM's default width on this CPU, not 512), about 6 vector operations per 4 lane"
+              " steps; the read is 2x y.sum() because 16-32 parts of y are read 64 samples at a time"
+              " and written transposed")
     print(f"speed-up vs lfilter    : {t_lf / t_rv:6.2f}x   (target >= 2x)")
     print(f"speed-up vs plain      : {t_pl / t_rv:6.2f}x")
+    print(f"speed-up vs 1 lane     : {t_seq / t_rv:6.2f}x")
     print(f"max per-segment rel. difference to plain recursion: roadvib {rel(seg):.2e}, "
           f"1 lane {rel(res1[0]):.2e}, lfilter {rel(seg_lf):.2e}   (target <= 1e-12)")  # type: ignore[index]
+    to1 = float(np.max(np.abs(seg - res1[0]) / np.abs(res1[0])))  # type: ignore[index]
+    print(f"max per-segment rel. difference {nl} lanes vs 1 lane: {to1:.2e}   (target <= 1e-12)")
     rate = n / t_rv
     print(f"issue-17 target >= 350 M samples/s: {rate / 1e6:.0f} M/s -> {'OK' if rate >= 350e6 else 'MISSED'};"
           f" exactness (<= 1e-12) and >= 2x lfilter -> "
-          f"{'OK' if t_lf / t_rv >= 2.0 and rel(seg) <= 1e-12 else 'MISSED'}")
+          f"{'OK' if t_lf / t_rv >= 2.0 and rel(seg) <= 1e-12 and to1 <= 1e-12 else 'MISSED'}")
 
 
 if __name__ == "__main__":
