@@ -139,7 +139,7 @@ def main(n: int = 10_000_000) -> None:
     plain_recursion(y[:20_000], k, DX, st, pr, z0, SEGMENT)
 
     _, t_rv, res = best_of(lambda: roughness.iri_segments_array(y, DX, segment_length=SEGMENT))
-    seg = res[0]  # type: ignore[index]
+    seg = res[0]
     warm = roughness._discrete(DX)[2]
     cuts = roughness._lanes(roughness._segment_edges(n - k, DX, SEGMENT), warm, None)
     nl = cuts.size - 1
@@ -182,16 +182,18 @@ def main(n: int = 10_000_000) -> None:
     if frac < 0.5:
         rest = t_rv - t_arith - t_tr
         print(f"  bound: arithmetic {t_arith / t_rv:.0%} + transposing read {t_tr / t_rv:.0%} of the time"
-              f" (rest {rest / t_rv:.0%}: blocks, events, checks): the lanes run 4 to a 256-bit register"
-              " (LLVM's default width on this CPU, not 512), about 6 vector operations per 4 lane"
-              " steps; the read is 2x y.sum() because 16-32 parts of y are read 64 samples at a time"
-              " and written transposed")
+              f" (rest {rest / t_rv:.0%}: blocks, events, checks). The arithmetic runs 4 lanes to a"
+              " 256-bit register (LLVM's default width here; forcing 512 bits measured no gain):"
+              " 24 multiplies/FMAs/adds per 4 lane steps on 2 FMA ports, 12 cycles, about"
+              " 1.2 ns a sample at 2.6 GHz, so it is at the ports' limit; the read costs more than"
+              " y.sum() because 16-32 parts of y are read 64 samples at a time and written"
+              " transposed")
     print(f"speed-up vs lfilter    : {t_lf / t_rv:6.2f}x   (target >= 2x)")
     print(f"speed-up vs plain      : {t_pl / t_rv:6.2f}x")
     print(f"speed-up vs 1 lane     : {t_seq / t_rv:6.2f}x")
     print(f"max per-segment rel. difference to plain recursion: roadvib {rel(seg):.2e}, "
-          f"1 lane {rel(res1[0]):.2e}, lfilter {rel(seg_lf):.2e}   (target <= 1e-12)")  # type: ignore[index]
-    to1 = float(np.max(np.abs(seg - res1[0]) / np.abs(res1[0])))  # type: ignore[index]
+          f"1 lane {rel(res1[0]):.2e}, lfilter {rel(seg_lf):.2e}   (target <= 1e-12)")
+    to1 = float(np.max(np.abs(seg - res1[0]) / np.abs(res1[0])))
     print(f"max per-segment rel. difference {nl} lanes vs 1 lane: {to1:.2e}   (target <= 1e-12)")
     rate = n / t_rv
     print(f"issue-17 target >= 350 M samples/s: {rate / 1e6:.0f} M/s -> {'OK' if rate >= 350e6 else 'MISSED'};"

@@ -176,8 +176,8 @@ def test_simd_lanes_match_one_lane_on_any_length(lanes: int) -> None:
             np.testing.assert_array_equal(got[1], one[1])
     # a slope base of ten samples (25 mm) and a profile long enough for every lane's warm-up
     y = iso_road(256e-6, 30000.0, 0.025, seed=4)
-    one = roughness.iri_segments_array(y, 0.025, lanes=1)[0]
-    np.testing.assert_allclose(roughness.iri_segments_array(y, 0.025, lanes=lanes)[0], one,
+    seq = roughness.iri_segments_array(y, 0.025, lanes=1)[0]
+    np.testing.assert_allclose(roughness.iri_segments_array(y, 0.025, lanes=lanes)[0], seq,
                                rtol=1e-12, atol=0)
 
 
@@ -295,3 +295,6 @@ def test_bad_input_raises_named_errors() -> None:
         roughness.iri(np.zeros(10), -1.0)
     with pytest.raises(ParameterError, match="segment_length"):
         roughness.iri_segments_array(np.zeros(100), 0.25, segment_length=0.0)
+    for lanes in (0, 257, 2.0, True):
+        with pytest.raises(ParameterError, match="lanes"):
+            roughness.iri_segments_array(np.zeros(100), 0.25, lanes=lanes)  # type: ignore[arg-type]

@@ -197,7 +197,7 @@ def _lanes(edges: np.ndarray, warm: int, lanes: int | None) -> np.ndarray:
     segments too long for that are few per lane, so their edges end few blocks).
     """
     n = int(edges[-1])
-    count = _auto_lanes(n, warm) if lanes is None else lanes
+    count = _auto_lanes(n, warm) if lanes is None else int(lanes)
     if count == 1 or n < count * LANE_BLOCK:
         return np.array([0, n], dtype=np.int64)
     per = (n + (count - 1) * warm) / count
@@ -331,7 +331,10 @@ def iri_segments_array(
     docstring for the slope-to-segment assignment.
     """
     y, k = _check(elevation, dx, finite=False)
-    if lanes is not None and not (isinstance(lanes, int) and 1 <= lanes <= _MAX_LANES):
+    if lanes is not None and (
+        isinstance(lanes, bool) or not isinstance(lanes, int | np.integer)
+        or not 1 <= lanes <= _MAX_LANES
+    ):
         raise ParameterError("lanes", f"must be None or an integer 1 … {_MAX_LANES}, got {lanes!r}")
     st, pr, warm = _discrete(float(dx))
     n_slopes = y.size - k
