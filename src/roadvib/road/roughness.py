@@ -65,9 +65,9 @@ __all__ = [
 
 _WARMUP_DECAY = 1e-18
 # lane steps per second of segment_sums by lane count (M/s; 10 M samples at 25 mm, one
-# core of the development machine, 2026-12-16; only the ratios matter). 64 lanes were
-# slower than 32 (the lane state no longer fits the registers' reach), so they are not offered
-_LANE_RATE = {1: 150.0, 2: 175.0, 4: 230.0, 8: 230.0, 16: 425.0, 32: 435.0}
+# core of the development machine, 2026-12-16, mean of 4 runs on a loaded machine; only
+# the ratios matter); 64 lanes measured slower than 32 (364 M/s), so automatic stops at 32
+_LANE_RATE = {1: 150.0, 2: 175.0, 4: 230.0, 8: 230.0, 16: 405.0, 32: 440.0}
 _MAX_LANES = 256
 _MIN_LANE_FACTOR = 8  # continuous IRI: four lanes only when the profile is >= 8 warm-ups long
 
@@ -313,7 +313,7 @@ def iri_segments_array(
         than ``L`` blocks of 64 samples: then one lane); ``None`` automatic (the lane
         count of least modelled time; at 25 mm one lane below 2.2 km, where the
         warm-ups would cost more than the lanes save, 4 lanes from 2.2 km, 16 from
-        6.7 km, 32 from 260 km). Results agree with ``lanes=1`` to round-off (worst
+        6.7 km, 32 from 67 km). Results agree with ``lanes=1`` to round-off (worst
         measured 4e-13 relative per segment).
 
     Returns
