@@ -189,3 +189,57 @@ def test_generated_iso_roads_classify() -> None:
     for k, cls in enumerate(iso_8608.CLASSES):
         p = iso8608_profile(1000.0, 0.1, iso_class=cls, seed=k)
         assert spectrum.classify(spectrum.psd(p))["left"].iso_class == cls
+
+
+# ---------------------------------------------------------------- batched Welch core
+@pytest.mark.parametrize("shape", [(7,), (3, 64), (2, 3, 501)])
+@pytest.mark.parametrize("kind", ["linear", "constant"])
+def test_batched_detrend_is_scipy_detrend(shape: tuple[int, ...], kind: str) -> None:
+    rng = np.random.default_rng(len(shape))
+    # an offset and a grade on a random walk: what a road segment looks like
+    n = shape[-1]
+    z = 5.0 + 0.01 * np.arange(n) + rng.standard_normal(shape).cumsum(axis=-1) * 1e-3
+    got = z.copy()
+    spectrum._detrend_rows(got, kind)  # type: ignore[arg-type]
+    want = sp_detrend(z, type=kind, axis=-1)
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-12 * np.abs(z).max())
+    # the residual is orthogonal to a constant (and to a line): least squares
+    assert np.all(np.abs(got.sum(axis=-1)) < 1e-12 * n)
+    if kind == "linear":
+        assert np.all(np.abs((got * np.arange(n)).sum(axis=-1)) < 1e-11 * n**2)
+
+
+@pytest.mark.parametrize(("n", "nperseg", "window", "kind", "overlap"), [
+    (4001, 4001, "hann", "linear", 0.5),  # one segment, odd (prime) length
+    (3000, 800, "hann", "linear", 0.5),  # several segments, even length: Nyquist not doubled
+    (2999, 801, "hamming", "constant", 0.7),
+    (1000, 64, "boxcar", "linear", 0.0),
+])
+def test_tiled_welch_is_the_mean_of_scipy_periodograms(n: int, nperseg: int, window: str, kind: str,
+                                                        overlap: float) -> None:
+    from scipy.signal import periodogram
+
+    dx = 0.025
+    z = np.random.default_rng(n).standard_normal((2, 2, n)).cumsum(axis=-1) * 1e-3
+    f, g, count = spectrum._tiled_welch(z, dx, nperseg, window, kind, overlap)  # type: ignore[arg-type]
+    starts = spectrum._segment_starts(n, nperseg, overlap)
+    assert count == starts.size and starts[-1] + nperseg == n
+    pers = [periodogram(z[..., i:i + nperseg], fs=1 / dx, window=window, detrend=kind,
+                        scaling="density", axis=-1) for i in starts]
+    want = np.mean([p for _, p in pers], axis=0)
+    assert np.array_equal(f, pers[0][0])
+    np.testing.assert_allclose(g, want, rtol=1e-9, atol=1e-13 * want.max())
+
+
+def test_tiled_welch_rows_do_not_depend_on_the_batch(monkeypatch: pytest.MonkeyPatch) -> None:
+    z = np.random.default_rng(5).standard_normal((6, 2, 2400)).cumsum(axis=-1) * 1e-3
+    _, g_all, _ = spectrum._tiled_welch(z, 0.05, 500, "hann", "linear", 0.5)
+    monkeypatch.setattr(spectrum, "_BLOCK_VALUES", 3 * 500)  # a few segments per block
+    for i in range(z.shape[0]):
+        _, g_one, _ = spectrum._tiled_welch(z[i], 0.05, 500, "hann", "linear", 0.5)
+        assert np.array_equal(g_one, g_all[i])  # bit for bit: row by row arithmetic
+
+
+def test_psd_many_rejects_unknown_options() -> None:
+    with pytest.raises(TypeError, match="nperseg"):
+        spectrum.psd_many([Profile.from_arrays(np.zeros((1, 100)), 0.1)], nperseg=10)

@@ -47,8 +47,10 @@ References
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -155,20 +157,74 @@ def _segment_starts(n_samples: int, nperseg: int, overlap: float) -> np.ndarray:
     return np.round(np.linspace(0, span, count)).astype(int)
 
 
+@lru_cache(maxsize=32)
+def _psd_window(window: str, nperseg: int, dx: float) -> np.ndarray:
+    """Window of ``nperseg`` samples (:func:`scipy.signal.get_window`, periodic as in
+    :func:`scipy.signal.welch`) scaled by ``1 / sqrt(Σ w² / dx)``, so that ``|rfft|²`` of a
+    windowed segment is its two-sided density (m³); read-only (cached)."""
+    from scipy.signal import get_window
+
+    w = get_window(window, nperseg)
+    w = w / np.sqrt(np.sum(w * w) * (1.0 / dx))
+    w.setflags(write=False)
+    return w
+
+
+def _detrend_rows(seg: np.ndarray, detrend: Detrend) -> None:
+    """Remove, in place, the mean (``"constant"``) or the least-squares line (``"linear"``)
+    of every row of ``seg`` (last axis).
+
+    The line is the closed form on the centred abscissa ``t = i - (N-1)/2``: the mean is
+    removed first, then ``b t`` with ``b = Σ t d / Σ t²`` (the same fit as
+    :func:`scipy.signal.detrend`, to round-off; row by row, so a row's result does not
+    depend on the other rows).
+    """
+    seg -= seg.mean(axis=-1, keepdims=True)
+    if detrend == "linear":
+        m = seg.shape[-1]
+        t = np.arange(m) - 0.5 * (m - 1)
+        b = (seg * t).sum(axis=-1, keepdims=True) / np.sum(t * t)
+        seg -= b * t
+
+
+_BLOCK_VALUES = 1 << 21
+"""Most segment samples detrended and transformed at once (bounds the temporaries)."""
+
+
 def _tiled_welch(z: np.ndarray, dx: float, nperseg: int, window: str, detrend: Detrend,
                  overlap: float) -> tuple[np.ndarray, np.ndarray, int]:
-    """Welch average over segments tiling the whole record (:func:`_segment_starts`)."""
-    from scipy.signal import periodogram
+    """Welch average over segments tiling the whole record (:func:`_segment_starts`).
 
+    ``z`` has distance on the last axis and any leading shape (tracks, or profiles and
+    tracks): every row is estimated on its own, with the arithmetic of a one-row call.
+    Each segment is detrended (:func:`_detrend_rows`), multiplied by the scaled window
+    (:func:`_psd_window`) and transformed by one :func:`scipy.fft.rfft` over all rows and
+    segments; ``|X|²`` is doubled except at 0 and (even ``nperseg``) the Nyquist bin, as
+    :func:`scipy.signal.periodogram` with ``scaling="density"`` does, and the periodograms
+    are averaged in segment order.
+    """
+    from scipy.fft import rfft, rfftfreq
+
+    fs = 1.0 / dx
     starts = _segment_starts(z.shape[-1], nperseg, overlap)
-    acc = None
-    n = np.empty(0)
-    for i0 in starts:
-        n, g = periodogram(z[..., i0:i0 + nperseg], fs=1.0 / dx, window=window,
-                           detrend=detrend, scaling="density", axis=-1)
-        acc = g if acc is None else acc + g
+    win = _psd_window(window, nperseg, dx)
+    lead = z.shape[:-1]
+    rows = max(1, int(np.prod(lead)))
+    per = max(1, _BLOCK_VALUES // (rows * nperseg))  # segments per block
+    offsets = np.arange(nperseg)
+    top = nperseg // 2 if nperseg % 2 == 0 else nperseg // 2 + 1  # doubled bins [1, top)
+    acc: np.ndarray | None = None
+    for b0 in range(0, starts.size, per):
+        seg = z[..., starts[b0:b0 + per, None] + offsets]  # (..., segments, nperseg), a copy
+        _detrend_rows(seg, detrend)
+        seg *= win
+        spec = rfft(seg, axis=-1)
+        g = spec.real**2 + spec.imag**2
+        g[..., 1:top] *= 2.0
+        for j in range(g.shape[-2]):
+            acc = g[..., j, :] if acc is None else acc + g[..., j, :]
     assert acc is not None
-    return n, acc / starts.size, int(starts.size)
+    return rfftfreq(nperseg, 1.0 / fs), acc / starts.size, int(starts.size)
 
 
 def record_psd(elevation: np.ndarray, dx: float, *, taper: float = RECORD_TAPER
@@ -416,60 +472,93 @@ def psd(
     >>> float(sp.n[np.argmax(sp.gd[0])])  # 20 m wave
     0.05
     """
-    if not (np.isfinite(longest_wavelength) and longest_wavelength > 0):
-        raise ParameterError("longest_wavelength", f"must be > 0 m, got {longest_wavelength!r}")
-    if not (np.isfinite(shortest_wavelength) and 0 < shortest_wavelength < longest_wavelength):
+    _check_wavelengths(longest_wavelength, shortest_wavelength)
+    sel = profile if tracks is None else profile.select(*tracks)
+    plan = _Plan.of(sel.dx, sel.n_samples, longest_wavelength, shortest_wavelength,
+                    segment_length, window, detrend, overlap)
+    return plan.spectra(sel.elevation[None], sel.track_names, [sel.name])[0]
+
+
+def _check_wavelengths(longest: float, shortest: float) -> None:
+    if not (np.isfinite(longest) and longest > 0):
+        raise ParameterError("longest_wavelength", f"must be > 0 m, got {longest!r}")
+    if not (np.isfinite(shortest) and 0 < shortest < longest):
         raise ParameterError(
             "shortest_wavelength",
-            f"must be > 0 m and below the longest wavelength, got {shortest_wavelength!r}",
+            f"must be > 0 m and below the longest wavelength, got {shortest!r}",
         )
-    sel = profile if tracks is None else profile.select(*tracks)
-    dx, n_samples = sel.dx, sel.n_samples
-    notes: list[str] = []
-    want = 2.0 * longest_wavelength if segment_length is None else float(segment_length)
-    if not (np.isfinite(want) and want > 0):
-        raise ParameterError("segment_length", f"must be > 0 m, got {segment_length!r}")
-    nperseg = max(2, round(want / dx))
-    if nperseg > n_samples:
-        nperseg = n_samples
-        notes.append(
-            f"profile is {sel.length:g} m long: Welch segment clipped to {nperseg * dx:g} m "
-            f"(asked {want:g} m), longest wavelength {nperseg * dx / 2:g} m instead of "
-            f"{longest_wavelength:g} m"
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """What :func:`psd` estimates for profiles of one spacing and length: Welch segment,
+    valid band, notes and options (checked)."""
+
+    dx: float
+    nperseg: int
+    band: tuple[float, float]
+    notes: tuple[str, ...]
+    window: str
+    detrend: Detrend
+    overlap: float
+
+    @classmethod
+    def of(cls, dx: float, n_samples: int, longest_wavelength: float, shortest_wavelength: float,
+           segment_length: float | None, window: str, detrend: Detrend, overlap: float) -> _Plan:
+        notes: list[str] = []
+        want = 2.0 * longest_wavelength if segment_length is None else float(segment_length)
+        if not (np.isfinite(want) and want > 0):
+            raise ParameterError("segment_length", f"must be > 0 m, got {segment_length!r}")
+        nperseg = max(2, round(want / dx))
+        if nperseg > n_samples:
+            nperseg = n_samples
+            notes.append(
+                f"profile is {(n_samples - 1) * dx:g} m long: Welch segment clipped to "
+                f"{nperseg * dx:g} m (asked {want:g} m), longest wavelength "
+                f"{nperseg * dx / 2:g} m instead of {longest_wavelength:g} m"
+            )
+        if nperseg < 8:
+            raise AnalysisError(f"profile too short for a spectrum ({n_samples} samples)")
+        seg_len = nperseg * dx
+        n_lo = max(1.0 / longest_wavelength, 2.0 / seg_len)
+        n_hi = 1.0 / shortest_wavelength
+        if n_hi > 0.5 / dx:
+            n_hi = 0.5 / dx
+            notes.append(
+                f"spacing {dx:g} m: shortest wavelength {2 * dx:g} m (Nyquist) instead of "
+                f"{shortest_wavelength:g} m"
+            )
+        if n_lo >= n_hi:
+            raise AnalysisError(f"no valid band: {1 / n_hi:g} … {1 / n_lo:g} m")
+        if detrend not in ("linear", "constant"):
+            raise ParameterError("detrend", f"unknown detrend {detrend!r} (linear, constant)")
+        if not 0 <= overlap < 1:
+            raise ParameterError("overlap", f"must be in [0, 1), got {overlap!r}")
+        return cls(dx, nperseg, (float(n_lo), float(n_hi)), tuple(notes), window, detrend,
+                   float(overlap))
+
+    def spectra(self, z: np.ndarray, track_names: tuple[str, ...], names: Sequence[str]
+                ) -> list[SpatialSpectrum]:
+        """One :class:`SpatialSpectrum` per profile of ``z`` (``(n_profiles, n_tracks, n)``,
+        m): one :func:`_tiled_welch` over all of them."""
+        n, gd, n_avg = _tiled_welch(z, self.dx, self.nperseg, self.window, self.detrend,
+                                    self.overlap)
+        first = SpatialSpectrum(
+            n=n, gd=gd[0], track_names=track_names, dx=self.dx,
+            segment_length_m=self.nperseg * self.dx, n_averages=n_avg, band=self.band,
+            window=self.window, detrend=self.detrend, overlap=self.overlap, notes=self.notes,
+            name=names[0],
         )
-    if nperseg < 8:
-        raise AnalysisError(f"profile too short for a spectrum ({n_samples} samples)")
-    seg_len = nperseg * dx
-    n_lo = max(1.0 / longest_wavelength, 2.0 / seg_len)
-    n_hi = 1.0 / shortest_wavelength
-    if n_hi > 0.5 / dx:
-        n_hi = 0.5 / dx
-        notes.append(
-            f"spacing {dx:g} m: shortest wavelength {2 * dx:g} m (Nyquist) instead of "
-            f"{shortest_wavelength:g} m"
-        )
-    if n_lo >= n_hi:
-        raise AnalysisError(f"no valid band: {1 / n_hi:g} … {1 / n_lo:g} m")
-    if detrend not in ("linear", "constant"):
-        raise ParameterError("detrend", f"unknown detrend {detrend!r} (linear, constant)")
-    if not 0 <= overlap < 1:
-        raise ParameterError("overlap", f"must be in [0, 1), got {overlap!r}")
-    n, gd, n_avg = _tiled_welch(sel.elevation, dx, nperseg, window, detrend, overlap)
-    return SpatialSpectrum(
-        n=n, gd=gd, track_names=sel.track_names, dx=dx, segment_length_m=seg_len,
-        n_averages=int(n_avg), band=(float(n_lo), float(n_hi)), window=window,
-        detrend=detrend, overlap=float(overlap), notes=tuple(notes), name=sel.name,
-    )
+        return [first] + [replace(first, gd=gd[i], name=names[i]) for i in range(1, len(names))]
 
 
 def psd_many(profiles: Sequence[Profile], **options: Any) -> list[SpatialSpectrum]:
     """:func:`psd` of each of many profiles (e.g. the segments of a road), batched.
 
     The result is exactly ``[psd(p, **options) for p in profiles]``, bit for bit: profiles
-    of the same length, spacing and tracks share one :func:`psd` call for the band, notes
-    and frequency grid, and their Welch periodograms are one :func:`scipy.signal.periodogram`
-    over all of them (every row's arithmetic is that of its own call: the detrending, which
-    is a least-squares fit per slice, runs per profile as scipy runs it).
+    of the same length, spacing and tracks share the checks, band, notes and frequency grid,
+    and their Welch periodograms are one :func:`_tiled_welch` over all of them (whose
+    arithmetic is row by row, that of each profile's own call).
 
     Parameters
     ----------
@@ -484,37 +573,34 @@ def psd_many(profiles: Sequence[Profile], **options: Any) -> list[SpatialSpectru
     list of SpatialSpectrum
         One per profile, in order.
     """
-    from dataclasses import replace
-
-    from scipy.signal import detrend as _detrend
-    from scipy.signal import periodogram
-
-    tracks = options.get("tracks")
-    sels = [p if tracks is None else p.select(*tracks) for p in profiles]
-    groups: dict[tuple[Any, ...], list[int]] = {}
-    for i, sel in enumerate(sels):
-        groups.setdefault((sel.n_samples, sel.dx, sel.track_names), []).append(i)
-    out: list[SpatialSpectrum | None] = [None] * len(sels)
-    for idx in groups.values():
-        first = psd(sels[idx[0]], **{k: v for k, v in options.items() if k != "tracks"})
-        out[idx[0]] = first
-        rest = idx[1:]
-        if not rest:
-            continue
-        nperseg = round(first.segment_length_m / first.dx)
-        starts = _segment_starts(sels[idx[0]].n_samples, nperseg, first.overlap)
-        acc: np.ndarray | None = None
-        for i0 in starts:
-            pieces = [sels[i].elevation[..., i0:i0 + nperseg] for i in rest]
-            stack = np.concatenate([_detrend(z, type=first.detrend, axis=-1) for z in pieces])
-            _, g = periodogram(stack, fs=1.0 / first.dx, window=first.window, detrend=False,
-                               scaling="density", axis=-1)
-            acc = g if acc is None else acc + g
-        assert acc is not None
-        gd = (acc / starts.size).reshape(len(rest), -1, first.n.size)
-        for j, i in enumerate(rest):
-            out[i] = replace(first, gd=gd[j], name=sels[i].name)
+    unknown = set(options) - set(_PSD_OPTIONS)
+    if unknown:
+        raise TypeError(f"psd_many() got unexpected keyword arguments {sorted(unknown)}")
+    opts = {**_PSD_OPTIONS, **options}
+    tracks = opts.pop("tracks")
+    _check_wavelengths(opts["longest_wavelength"], opts["shortest_wavelength"])
+    groups: dict[tuple[Any, ...], list[tuple[int, np.ndarray, str]]] = {}
+    for i, p in enumerate(profiles):
+        if tracks is None:
+            z, names = p.elevation, p.track_names
+        else:
+            idx = [p.track_index(t) for t in tracks]
+            z, names = p.elevation[idx], tuple(p.track_names[j] for j in idx)
+        groups.setdefault((p.n_samples, p.dx, names), []).append((i, z, p.name))
+    out: list[SpatialSpectrum | None] = [None] * len(profiles)
+    for (n_samples, dx, names), members in groups.items():
+        plan = _Plan.of(dx, n_samples, opts["longest_wavelength"], opts["shortest_wavelength"],
+                        opts["segment_length"], opts["window"], opts["detrend"], opts["overlap"])
+        got = plan.spectra(np.stack([z for _, z, _ in members]), names,
+                           [name for _, _, name in members])
+        for (i, _, _), sp in zip(members, got, strict=True):
+            out[i] = sp
     return [s for s in out if s is not None]
+
+
+_PSD_OPTIONS: dict[str, Any] = {
+    k: v.default for k, v in inspect.signature(psd).parameters.items() if k != "profile"}
+"""Keyword options of :func:`psd` and their defaults (:func:`psd_many` takes the same)."""
 
 
 # ---------------------------------------------------------------------- signature
