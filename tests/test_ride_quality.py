@@ -172,6 +172,35 @@ def test_ride_quality_on_a_window_equals_the_whole_profile() -> None:
     assert whole.to_frame().shape == (8, 5) and "RN" in repr(whole)
 
 
+def test_ride_quality_is_its_parts() -> None:
+    """The table's PI0 and event counts are those of profilograph_pi and localized_roughness
+    (events counted by the segment of their peak; a peak on the last end in the last)."""
+    from roadvib.road.ride_quality import ride_quality
+
+    dx = 0.05
+    rng = np.random.default_rng(11)
+    x = np.arange(12001) * dx
+    z = np.cumsum(rng.normal(0, 2e-4, (2, x.size)), axis=1)
+    for a, b in [(80, 100), (150, 170), (255, 270), (330, 350), (430, 450)]:  # rough patches
+        z += np.where((x > a) & (x < b), 3e-3 * np.sin(2 * np.pi * x / 1.5), 0.0)
+    p = Profile.from_arrays(z, dx, start=20.0)
+    thr = 3.0
+    locs = [localized.localized_roughness(p, threshold=thr, track=i) for i in range(2)]
+    assert min(len(r.events) for r in locs) >= 4
+    last = locs[0].events[-1].peak_m  # the last segment ends on a peak
+    edges = np.array([60.0, 160.0, 260.0, 360.0, last])
+    res = ride_quality(p, bounds=(edges[:-1], edges[1:]), localized_threshold=thr)
+    want = np.zeros(edges.size - 1, dtype=int)
+    for r in locs:
+        for m in range(want.size):
+            want[m] += r.count_in(edges[m], edges[m + 1])
+        want[-1] += sum(1 for e in r.events if e.peak_m == edges[-1])
+    np.testing.assert_array_equal(res.localized_events, want)
+    pis = [profilograph.profilograph_pi(p, track=i, bounds=(edges[:-1], edges[1:]), bands=(0.0,))
+           .pi_m_per_m[0] for i in range(2)]
+    np.testing.assert_array_equal(res.pi0_m_per_m, np.mean(pis, axis=0))
+
+
 def test_continuous_iri_four_lanes_equal_one_recursion() -> None:
     dx = 0.25
     rng = np.random.default_rng(12)

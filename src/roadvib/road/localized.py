@@ -162,16 +162,8 @@ def localized_roughness(
     -------
     LocalizedRoughness
     """
-    if not np.isfinite(threshold) or threshold <= 0:
-        raise ParameterError("threshold", f"must be > 0 m/km, got {threshold!r}")
-    if not np.isfinite(base) or base <= 0 or base > profile.length:
-        raise ParameterError(
-            "base", f"{base!r} m must be > 0 and within the profile's {profile.length:g} m")
-    z = profile.track(track)
+    pos, val, a, b, p = _runs_above(profile, base, threshold, track)
     name = profile.track_names[track] if isinstance(track, int) else str(track)
-    pos, val = continuous_iri_array(z, profile.dx, window=base)
-    pos = profile.start + pos
-    a, b, p, _, _ = runs_outside(val, -np.inf, threshold)
     events = tuple(
         LocalizedEvent(float(pos[i]), float(pos[j - 1]), float(pos[j - 1] - pos[i] + profile.dx),
                        float(pos[k]), float(val[k]))
@@ -181,3 +173,19 @@ def localized_roughness(
         track=name, base_m=float(base), threshold_m_per_km=float(threshold), events=events,
         position_m=pos, iri_m_per_km=val,
     )
+
+
+def _runs_above(profile: Profile, base: float, threshold: float, track: str | int
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Continuous IRI of one track (window centres, m; m/km) and its runs above
+    ``threshold`` (first index, stop index, index of the peak), checked as
+    :func:`localized_roughness` (same arguments)."""
+    if not np.isfinite(threshold) or threshold <= 0:
+        raise ParameterError("threshold", f"must be > 0 m/km, got {threshold!r}")
+    if not np.isfinite(base) or base <= 0 or base > profile.length:
+        raise ParameterError(
+            "base", f"{base!r} m must be > 0 and within the profile's {profile.length:g} m")
+    pos, val = continuous_iri_array(profile.track(track), profile.dx, window=base)
+    pos = profile.start + pos
+    a, b, p, _, _ = runs_outside(val, -np.inf, threshold)
+    return pos, val, a, b, p

@@ -237,6 +237,42 @@ def _bumps(x0: float, trace: np.ndarray, dx: float, base: float, height: float
     )
 
 
+def _segment_pi(profile: Profile, track: str | int, segment_length: float,
+                bands: Sequence[float], length: float, smoothing: float,
+                min_scallop_length: float, min_scallop_height: float,
+                bounds: tuple[np.ndarray, np.ndarray] | None
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, np.ndarray]:
+    """The PI part of :func:`profilograph_pi` (same arguments): segment starts and ends (m),
+    PI per band and segment (m/m), the chainage of the first trace value (m) and the trace
+    (m). No bumps (the ride-quality table needs only the PI)."""
+    if not np.isfinite(segment_length) or segment_length <= 0:
+        raise ParameterError("segment_length", f"must be > 0 m, got {segment_length!r}")
+    for b in bands:
+        if not np.isfinite(b) or b < 0:
+            raise ParameterError("bands", f"blanking band must be >= 0 m, got {b!r}")
+    z = profile.track(track)
+    dx, x_first = profile.dx, profile.start
+    off, trace = _trace(z, dx, length, smoothing)
+    x0 = x_first + off * dx
+    total = (z.size - 1) * dx
+    if bounds is None:
+        n_seg = int(np.ceil(total / segment_length - 1e-9))
+        m_idx = np.arange(n_seg)
+        start = x_first + m_idx * segment_length
+        end = x_first + np.minimum((m_idx + 1) * segment_length, total)
+    else:
+        start, end = np.asarray(bounds[0], float), np.asarray(bounds[1], float)
+    n = trace.size
+    lo = np.clip(np.ceil(np.round((start - x0) / dx, 6)), 0, n).astype(np.int64)
+    hi = np.clip(np.ceil(np.round((end - x0) / dx, 6)), 0, n).astype(np.int64)
+    if end[-1] >= x0 + (n - 1) * dx - 1e-9 * dx:
+        hi[-1] = n  # the last segment keeps the trace's last sample
+    min_len = int(np.ceil(min_scallop_length / dx - 1e-6))
+    sums = scallop_sums(trace, lo, hi,
+                        np.asarray(bands, dtype=float), min_len, float(min_scallop_height) - 1e-12)
+    return start, end, sums / (end - start), x0, trace
+
+
 def profilograph_pi(
     profile: Profile,
     *,
@@ -278,33 +314,11 @@ def profilograph_pi(
     ProfilographResult
         PI per band and segment (m/m; in/mi and mm/km properties) and the bumps.
     """
-    if not np.isfinite(segment_length) or segment_length <= 0:
-        raise ParameterError("segment_length", f"must be > 0 m, got {segment_length!r}")
-    for b in bands:
-        if not np.isfinite(b) or b < 0:
-            raise ParameterError("bands", f"blanking band must be >= 0 m, got {b!r}")
-    z = profile.track(track)
+    start, end, pis, x0, trace = _segment_pi(
+        profile, track, segment_length, bands, length, smoothing, min_scallop_length,
+        min_scallop_height, bounds)
     name = profile.track_names[track] if isinstance(track, int) else str(track)
     dx = profile.dx
-    off, trace = _trace(z, dx, length, smoothing)
-    x0 = profile.start + off * dx
-    total = (z.size - 1) * dx
-    if bounds is None:
-        n_seg = int(np.ceil(total / segment_length - 1e-9))
-        m_idx = np.arange(n_seg)
-        start = profile.start + m_idx * segment_length
-        end = profile.start + np.minimum((m_idx + 1) * segment_length, total)
-    else:
-        start, end = np.asarray(bounds[0], float), np.asarray(bounds[1], float)
-    n = trace.size
-    lo = np.clip(np.ceil(np.round((start - x0) / dx, 6)), 0, n).astype(np.int64)
-    hi = np.clip(np.ceil(np.round((end - x0) / dx, 6)), 0, n).astype(np.int64)
-    if end[-1] >= x0 + (n - 1) * dx - 1e-9 * dx:
-        hi[-1] = n  # the last segment keeps the trace's last sample
-    min_len = int(np.ceil(min_scallop_length / dx - 1e-6))
-    sums = scallop_sums(trace, lo, hi,
-                        np.asarray(bands, dtype=float), min_len, float(min_scallop_height) - 1e-12)
-    pis = sums / (end - start)
     return ProfilographResult(
         track=name,
         start_m=start,

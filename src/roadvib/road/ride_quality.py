@@ -21,8 +21,14 @@ import numpy as np
 from roadvib.errors import AnalysisError
 from roadvib.profile import Profile
 from roadvib.results import table_frame
-from roadvib.road.localized import SHORT_BASE_M, localized_roughness
-from roadvib.road.profilograph import profilograph_pi
+from roadvib.road.localized import SHORT_BASE_M, _runs_above
+from roadvib.road.profilograph import (
+    MI,
+    MIN_SCALLOP_M,
+    PROFILOGRAPH_LENGTH_M,
+    SMOOTHING_M,
+    _segment_pi,
+)
 from roadvib.road.ride_number import ride_number_segments
 from roadvib.units import m_per_km_from_in_per_mi
 
@@ -129,24 +135,24 @@ def ride_quality(
     pis = []
     counts = np.zeros(n, dtype=np.int64)
     grid = (rn.start_m, rn.end_m)
+    edges = np.append(rn.start_m, rn.end_m[-1])
     for i in range(profile.n_tracks):
-        try:
-            pg = profilograph_pi(profile, track=i, bounds=grid, bands=(0.0,))
-            pis.append(pg.pi_m_per_m[0])
+        try:  # the PI only: the bumps profilograph_pi also finds are not needed here
+            pis.append(_segment_pi(profile, i, 0.1 * MI, (0.0,), PROFILOGRAPH_LENGTH_M,
+                                   SMOOTHING_M, SMOOTHING_M, MIN_SCALLOP_M, grid)[2][0])
         except AnalysisError:
             pis.append(np.full(n, np.nan))
         if profile.length < localized_base:
             continue  # shorter than one window: no stretch can be assessed
         try:
-            loc = localized_roughness(profile, base=localized_base, threshold=localized_threshold,
-                                      track=i)
+            pos, _, _, _, peak = _runs_above(profile, localized_base, localized_threshold, i)
         except AnalysisError:
             continue
-        edges = np.append(rn.start_m, rn.end_m[-1])
-        for e in loc.events:
-            m = int(np.searchsorted(edges, e.peak_m, side="right")) - 1
-            if 0 <= m < n or (m == n and e.peak_m <= edges[-1]):
-                counts[min(m, n - 1)] += 1
+        # the segment of each event's peak; a peak on the last end counts in the last segment
+        peaks = pos[peak]
+        m = np.searchsorted(edges, peaks, side="right") - 1
+        ok = (m >= 0) & ((m < n) | ((m == n) & (peaks <= edges[-1])))
+        counts += np.bincount(np.minimum(m[ok], n - 1), minlength=n)
     return RideQuality(
         start_m=rn.start_m, end_m=rn.end_m, rn=rn.rn, pi0_m_per_m=np.mean(pis, axis=0),
         localized_events=counts, rn_overall=rn.rn_overall,
