@@ -211,15 +211,16 @@ def _tiled_welch(z: np.ndarray, dx: float, nperseg: int, window: str, detrend: D
     lead = z.shape[:-1]
     rows = max(1, int(np.prod(lead)))
     per = max(1, _BLOCK_VALUES // (rows * nperseg))  # segments per block
-    offsets = np.arange(nperseg)
+    views = np.lib.stride_tricks.sliding_window_view(z, nperseg, axis=-1)
     top = nperseg // 2 if nperseg % 2 == 0 else nperseg // 2 + 1  # doubled bins [1, top)
     acc: np.ndarray | None = None
     for b0 in range(0, starts.size, per):
-        seg = z[..., starts[b0:b0 + per, None] + offsets]  # (..., segments, nperseg), a copy
+        seg = views[..., starts[b0:b0 + per], :]  # (..., segments, nperseg), a copy
         _detrend_rows(seg, detrend)
         seg *= win
         spec = rfft(seg, axis=-1)
-        g = spec.real**2 + spec.imag**2
+        g = spec.real**2
+        g += spec.imag**2
         g[..., 1:top] *= 2.0
         for j in range(g.shape[-2]):
             acc = g[..., j, :] if acc is None else acc + g[..., j, :]
