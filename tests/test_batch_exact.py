@@ -61,6 +61,21 @@ def test_classify_many_is_classify_of_each() -> None:
         assert _same(gd[i], [f.gd_n0_m3 for f in ref])
 
 
+def test_classify_many_tells_grids_apart_beyond_size_and_end() -> None:
+    from dataclasses import replace
+
+    sp = spectrum.psd_many(_profiles([100.0]), longest_wavelength=100.0, shortest_wavelength=0.1)[0]
+    n = sp.n.copy()
+    n[1:-1] *= 1.05  # the same size and last bin, other frequencies
+    other = replace(sp, n=n)
+    classes, gd = spectrum.classify_many([sp, other, sp])
+    for got_c, got_g, s in zip(classes, gd, [sp, other, sp], strict=True):
+        ref = list(spectrum.classify(s).values())
+        assert got_c == [f.iso_class for f in ref]
+        assert _same(got_g, [f.gd_n0_m3 for f in ref])
+    assert not _same(gd[0], gd[1])
+
+
 def test_classify_many_raises_as_classify() -> None:
     sps = spectrum.psd_many(_profiles([100.0]), longest_wavelength=100.0)
     flat = spectrum.psd(Profile.from_arrays(np.zeros((2, 4001)), 0.025), longest_wavelength=100.0)

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -300,15 +301,23 @@ def classify_many(spectra: Sequence[SpatialSpectrum], *, fraction: int = 3
         ``gd_n0[i][t]``: ``Gd(n0)`` (w = 2), m³, of spectrum ``i``, track ``t``.
     """
     rows: list[np.ndarray | None] = [None] * len(spectra)
-    groups: dict[tuple[Any, ...], list[int]] = {}
+    # spectra with the same grid (bit for bit), band, degrees of freedom and track count;
+    # the cheap key narrows, np.array_equal decides (no hashing of every grid)
+    groups: dict[tuple[Any, ...], list[list[int]]] = {}
     for i, sp in enumerate(spectra):
-        key = (sp.n.tobytes(), sp.band, sp.degrees_of_freedom, sp.gd.shape[0])
-        groups.setdefault(key, []).append(i)
+        key = (sp.n.size, float(sp.n[-1]), sp.band, sp.degrees_of_freedom, sp.gd.shape[0])
+        same = groups.setdefault(key, [])
+        for idx in same:
+            if np.array_equal(spectra[idx[0]].n, sp.n):
+                idx.append(i)
+                break
+        else:
+            same.append([i])
     failure: tuple[int, Exception] | None = None
-    for idx in groups.values():
+    for idx in (idx for same in groups.values() for idx in same):
         sp0 = spectra[idx[0]]
         try:
-            plan = _w2_plan(sp0.n, sp0.band, fraction, sp0.degrees_of_freedom)
+            plan = _w2_plan(sp0.n.tobytes(), sp0.band, fraction, sp0.degrees_of_freedom)
         except AnalysisError as exc:  # too few bands: every spectrum of the group fails
             failure = min(failure or (idx[0], exc), (idx[0], exc), key=lambda t: t[0])
             continue
@@ -334,9 +343,13 @@ class _ZeroBand(Exception):
         self.row = row
 
 
-def _w2_plan(n: np.ndarray, band: tuple[float, float], fraction: int, dof_bin: float) -> Any:
-    """The ``w = 2`` fit of :func:`_fit_bands` on one grid, as a function of the PSD rows
-    ``(k, f)`` -> ``Gd(n0)`` ``(k,)``, with the same arithmetic (so the same bits)."""
+@lru_cache(maxsize=16)
+def _w2_plan(n_bytes: bytes, band: tuple[float, float], fraction: int, dof_bin: float) -> Any:
+    """The ``w = 2`` fit of :func:`_fit_bands` on one grid (``n`` as the bytes of a float
+    array, cycles/m), as a function of the PSD rows ``(k, f)`` -> ``Gd(n0)`` ``(k,)``, with
+    the same arithmetic (so the same bits). Cached: the segments of every file of a batch
+    share one grid. An :class:`AnalysisError` (too few bands) is raised, not cached."""
+    n = np.frombuffer(n_bytes, dtype=float)
     mask = (n >= band[0]) & (n <= band[1])
     groups = _band_groups(n, mask, band, fraction)
     bins = np.array([m.sum() for m in groups], dtype=float)
