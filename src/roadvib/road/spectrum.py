@@ -10,8 +10,10 @@ Estimation (:func:`welch_psd`, :func:`psd`): Welch averaging in space — the tr
 into segments of ``nperseg`` samples overlapping by at least 50 %, each segment has its
 least-squares line removed (``detrend="linear"``: offset and grade, which would otherwise
 leak into the lowest bins) and is multiplied by a Hann window; the periodograms are
-averaged (scipy.signal.welch, ``scaling="density"``). The segment length is chosen from
-the longest wavelength wanted: ``2 × longest_wavelength`` (two cycles per segment, the
+averaged with the conventions of scipy.signal.welch, ``scaling="density"``
+(:func:`welch_psd` is scipy.signal.welch itself; :func:`psd` and :func:`psd_many` compute
+the same batched over tracks, segments and profiles: the line fitted in closed form, one
+FFT call). The segment length is chosen from the longest wavelength wanted: ``2 × longest_wavelength`` (two cycles per segment, the
 first bin clear of the window's DC leakage), clipped to the profile length; the valid band
 is ``[max(1/λ_max, 2/L_seg), min(1/λ_min, 1/(2 dx))]`` and every clipping is written in
 :attr:`SpatialSpectrum.notes`.
