@@ -13,8 +13,9 @@ leak into the lowest bins) and is multiplied by a Hann window; the periodograms 
 averaged with the conventions of scipy.signal.welch, ``scaling="density"``
 (:func:`welch_psd` is scipy.signal.welch itself; :func:`psd` and :func:`psd_many` compute
 the same batched over tracks, segments and profiles: the line fitted in closed form, one
-FFT call). The segment length is chosen from the longest wavelength wanted: ``2 × longest_wavelength`` (two cycles per segment, the
-first bin clear of the window's DC leakage), clipped to the profile length; the valid band
+FFT call). The segment length is chosen from the longest wavelength wanted:
+``2 × longest_wavelength`` (two cycles per segment, the first bin clear of the window's DC
+leakage), clipped to the profile length; the valid band
 is ``[max(1/λ_max, 2/L_seg), min(1/λ_min, 1/(2 dx))]`` and every clipping is written in
 :attr:`SpatialSpectrum.notes`.
 
