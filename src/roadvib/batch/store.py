@@ -145,7 +145,7 @@ class ResultStore:
             stored = json.loads(meta.get(_META_INPUT, b"null") or b"null")
             if (identity is None or not isinstance(stored, dict)
                     or stored.get("size") != identity["size"]
-                    or stored.get("blake2b") != identity["blake2b"]):
+                    or stored.get("sha256") != identity["sha256"]):
                 return StoredResult("stale")
             if table == "segments":
                 seg = t
