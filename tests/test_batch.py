@@ -11,7 +11,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
@@ -298,17 +297,17 @@ def test_writer_crash_leaves_no_partial_file_and_resume_completes(
 ) -> None:
     import roadvib.batch.store as store
 
-    real = store.pq.write_table
+    real = store._write_parquet
     calls = {"n": 0}
 
-    def crashing(table: pa.Table, where: str, **kw: object) -> None:
+    def crashing(where: Path, data: bytes) -> None:
         calls["n"] += 1
-        if calls["n"] == 4:  # second file's response table: half written, then "crash"
-            Path(where).write_bytes(b"PAR1 half a file")
+        if calls["n"] == 4:  # second file's segments table: half written, then "crash"
+            Path(where).write_bytes(data[: len(data) // 2])
             raise KeyboardInterrupt("simulated crash while writing")
-        real(table, where, **kw)
+        real(where, data)
 
-    monkeypatch.setattr(store.pq, "write_table", crashing)
+    monkeypatch.setattr(store, "_write_parquet", crashing)
     out = tmp_path / "out"
     with pytest.raises(KeyboardInterrupt):
         run_batch([survey], out, load_config(), workers=1)
@@ -317,7 +316,7 @@ def test_writer_crash_leaves_no_partial_file_and_resume_completes(
     assert len([p for p in files if p.name.endswith(".parquet") and "route=" in str(p)]) == 2
     assert not [p for p in files if p.name.endswith(".tmp")]  # the half files were removed
     assert len((out / "summary.csv").read_text().splitlines()) == 2  # what finished: file 1
-    monkeypatch.setattr(store.pq, "write_table", real)
+    monkeypatch.setattr(store, "_write_parquet", real)
     rep = run_batch([survey], out, load_config(), workers=1, resume=True)
     assert (rep.n_skipped, rep.n_done) == (1, 3)
     _same_dataset(out, reference)

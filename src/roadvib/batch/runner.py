@@ -11,12 +11,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from roadvib.batch.compute import FileResult, compute_file, compute_files
+from roadvib.batch.compute import FileResult, compute_file
 from roadvib.batch.config import BatchConfig
 from roadvib.batch.executors import SchedulerLostError, connect_dask, run_tasks
 from roadvib.batch.inputs import FileTask, collect_inputs, input_identity
 from roadvib.batch.lock import OutdirLock
-from roadvib.batch.store import ResultStore, StoreWriteError
+from roadvib.batch.store import ResultEncoder, ResultStore, StoreWriteError
 from roadvib.results import concise_repr, records_frame
 
 if TYPE_CHECKING:
@@ -164,7 +164,9 @@ def run_batch(
         Skip files whose results exist, read back intact, with the same configuration hash
         and the same input content (size and BLAKE2b hash).
     on_result
-        Called after each file (``None`` for a file skipped by resume) with the running report.
+        Called after each file (``None`` for a file skipped by resume) with the running report;
+        the result comes without its ``tables`` (the worker encoded them into the bytes the
+        driver writes), its ``timings`` with ``encode`` (worker) and ``write`` (driver).
     force
         Run even if another batch holds the lock of ``outdir``.
     scheduler_timeout_s
@@ -245,8 +247,9 @@ def _run_locked(tasks: list[FileTask], store: ResultStore, config: BatchConfig,
             store.remove_result(t)
         todo.append(t)
     try:
-        for res in _results(todo, config, workers=workers, client=client, lost_after_s=lost_after_s):
-            _record(res, store, report, summary, config.config_hash)
+        for res, files in _results(todo, config, store.encoder, workers=workers, client=client,
+                                   lost_after_s=lost_after_s):
+            _record(res, files, store, report, summary, config.config_hash)
             report.seconds = time.perf_counter() - t0
             if on_result:
                 on_result(res, report)
@@ -278,33 +281,66 @@ def dask_files_per_task(n_files: int, n_threads: int) -> int:
     return max(1, min(DASK_FILES_PER_TASK, n_files // (4 * max(1, n_threads))))
 
 
-def _results(todo: list[FileTask], config: BatchConfig, *, workers: int | None, client: Any,
-             lost_after_s: float) -> Iterator[FileResult]:
+#: What a worker sends back for one file: the result without its tables, and the bytes of
+#: its stored Parquet files (``None`` when the file failed).
+Encoded = tuple[FileResult, dict[str, bytes] | None]
+
+
+def compute_encoded(task: FileTask, config: BatchConfig, encoder: ResultEncoder) -> Encoded:
+    """:func:`compute_file`, then (in the same worker) the Parquet bytes of its tables as
+    stored (:meth:`ResultEncoder.encode`, timed as ``encode``): the result travels back
+    without its tables, and the driver only writes the bytes. A table that cannot be encoded
+    fails its file (stage ``write``)."""
+    res = compute_file(task, config)
+    if res.error is not None or res.tables is None:
+        return res, None
+    t0 = time.perf_counter()
+    files: dict[str, bytes] | None = None
+    try:
+        files = encoder.encode(task, res.tables, res.identity, res.warnings)
+    except Exception as exc:  # a bug, not the disk: that file fails, the batch goes on
+        res.error = _issue(task, "write", f"{type(exc).__name__}: {exc}")
+    res.tables = None
+    res.timings["encode"] = time.perf_counter() - t0
+    return res, files
+
+
+def compute_encoded_files(tasks: list[FileTask], config: BatchConfig,
+                          encoder: ResultEncoder) -> list[Encoded]:
+    """:func:`compute_encoded` of each task, in order (one cluster task for a few files)."""
+    return [compute_encoded(t, config, encoder) for t in tasks]
+
+
+def _results(todo: list[FileTask], config: BatchConfig, encoder: ResultEncoder, *,
+             workers: int | None, client: Any, lost_after_s: float) -> Iterator[Encoded]:
     """The results of ``todo`` in completion order: one file per pool task, or a few files
     per cluster task (:func:`dask_files_per_task`; a task whose worker died fails its files)."""
     if client is None:
-        yield from run_tasks(compute_file, todo, workers=workers, args=(config,),
-                             on_error=_worker_failure)
+        def failed_one(task: FileTask, exc: BaseException) -> Encoded:
+            return _worker_failure(task, exc), None
+
+        yield from run_tasks(compute_encoded, todo, workers=workers, args=(config, encoder),
+                             on_error=failed_one)
         return
     size = dask_files_per_task(len(todo), sum(client.nthreads().values()))
     chunks = [todo[i:i + size] for i in range(0, len(todo), size)]
 
-    def failed(chunk: list[FileTask], exc: BaseException) -> list[FileResult]:
-        return [_worker_failure(t, exc) for t in chunk]
+    def failed(chunk: list[FileTask], exc: BaseException) -> list[Encoded]:
+        return [(_worker_failure(t, exc), None) for t in chunk]
 
-    for batch in run_tasks(compute_files, chunks, client=client, args=(config,), on_error=failed,
-                           lost_after_s=lost_after_s):
+    for batch in run_tasks(compute_encoded_files, chunks, client=client, args=(config, encoder),
+                           on_error=failed, lost_after_s=lost_after_s):
         yield from batch
 
 
-def _record(res: FileResult, store: ResultStore, report: BatchReport,
-            summary: dict[str, dict[str, Any]], config_hash: str) -> None:
-    """Store one result (or remove the file's old rows when it failed) and count it."""
+def _record(res: FileResult, files: dict[str, bytes] | None, store: ResultStore,
+            report: BatchReport, summary: dict[str, dict[str, Any]], config_hash: str) -> None:
+    """Store one result's files (or remove the file's old rows when it failed) and count it."""
     task = res.task
-    if res.error is None and res.tables is not None:
+    if res.error is None and files is not None:
         t0 = time.perf_counter()
         try:
-            store.write_result(task, res.tables, res.identity, res.warnings)
+            store.write_result(task, files)
         except StoreWriteError as exc:
             res.error = _issue(task, "write", str(exc))
         res.timings["write"] = time.perf_counter() - t0

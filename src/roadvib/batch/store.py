@@ -51,7 +51,7 @@ from roadvib.batch.inputs import FileTask
 from roadvib.errors import RoadvibError
 from roadvib.io.atomic import write_text_atomic
 
-__all__ = ["ERRORS_SCHEMA", "ResultStore", "StoreWriteError", "StoredResult"]
+__all__ = ["ERRORS_SCHEMA", "ResultEncoder", "ResultStore", "StoreWriteError", "StoredResult"]
 
 ERRORS_SCHEMA = pa.schema([
     ("file", pa.string()), ("route", pa.string()), ("stage", pa.string()), ("message", pa.string()),
@@ -108,6 +108,46 @@ class StoredResult:
     warnings: list[str] = field(default_factory=list)
 
 
+@dataclass(frozen=True)
+class ResultEncoder:
+    """Turns one input's result tables into the bytes of its stored Parquet files.
+
+    Small and picklable: the batch sends it to the workers once, and each worker encodes
+    the tables it computed, so that only bytes travel to the driver, which just writes
+    them (:meth:`ResultStore.write_result`).
+
+    Attributes
+    ----------
+    config_hash, config_json
+        The configuration's hash and canonical JSON, recorded in every file.
+    """
+
+    config_hash: str
+    config_json: str
+
+    def encode(self, task: FileTask, tables: Mapping[str, pa.Table],
+               identity: Mapping[str, Any] | None, warnings: Sequence[str] = ()) -> dict[str, bytes]:
+        """The Parquet files of one input's tables as they are stored, as bytes (``route``
+        dropped, it is in the folder name; ``config_hash`` column and schema metadata added;
+        page checksums), for :meth:`ResultStore.write_result`."""
+        meta_common = {_META_HASH: self.config_hash.encode(), _META_SOURCE: task.path.encode(),
+                       b"roadvib.config": self.config_json.encode(),
+                       _META_INPUT: json.dumps(dict(identity) if identity else None).encode()}
+        out: dict[str, bytes] = {}
+        for name in TABLES:
+            table = tables[name]
+            if "route" in table.column_names:
+                table = table.drop_columns(["route"])
+            table = table.append_column(
+                "config_hash", pa.array([self.config_hash] * table.num_rows, pa.string()))
+            meta = dict(table.schema.metadata or {})
+            meta.update(meta_common)
+            if name == "segments":
+                meta[_META_WARNINGS] = json.dumps(list(warnings)).encode()
+            out[name] = _parquet_bytes(table.replace_schema_metadata(meta))
+        return out
+
+
 class ResultStore:
     """Reads and writes the outputs of a batch in ``outdir`` (see the module docstring)."""
 
@@ -115,6 +155,8 @@ class ResultStore:
         self.outdir = Path(outdir)
         self.config_hash = config_hash
         self.config_json = config_json
+        self.encoder = ResultEncoder(config_hash, config_json)
+        self._dirs: set[Path] = set()  # route folders made by this run (one mkdir each)
 
     # ------------------------------------------------------------------ paths
     def path(self, table: str, task: FileTask) -> Path:
@@ -180,46 +222,40 @@ class ResultStore:
         doc = {"config_hash": self.config_hash, "config": json.loads(self.config_json)}
         self._write_text(self.outdir / "batch.json", json.dumps(doc, indent=2, sort_keys=True) + "\n")
 
-    def write_result(self, task: FileTask, tables: Mapping[str, pa.Table],
-                     identity: Mapping[str, Any] | None, warnings: Sequence[str] = ()) -> None:
-        """Replace the stored tables of one input as a unit (``route`` is in the folder name).
+    def write_result(self, task: FileTask, files: Mapping[str, bytes]) -> None:
+        """Replace the stored tables of one input as a unit, from their Parquet bytes
+        (:meth:`ResultEncoder.encode`): both are written to hidden temporaries, the old done marker
+        (segments) removed, then response and segments renamed into place.
 
         Raises
         ------
         StoreWriteError
             A file cannot be written; the input then has no stored rows at all.
         """
-        meta_common = {_META_HASH: self.config_hash.encode(), _META_SOURCE: task.path.encode(),
-                       b"roadvib.config": self.config_json.encode(),
-                       _META_INPUT: json.dumps(dict(identity) if identity else None).encode()}
+        finals = {name: self.path(name, task) for name in TABLES}
         tmps: dict[str, Path] = {}
         current = ""
         try:
             for name in TABLES:
                 current = name
-                table = tables[name]
-                if "route" in table.column_names:
-                    table = table.drop_columns(["route"])
-                table = table.append_column(
-                    "config_hash", pa.array([self.config_hash] * table.num_rows, pa.string()))
-                meta = dict(table.schema.metadata or {})
-                meta.update(meta_common)
-                if name == "segments":
-                    meta[_META_WARNINGS] = json.dumps(list(warnings)).encode()
-                final = self.path(name, task)
-                final.parent.mkdir(parents=True, exist_ok=True)
+                final = finals[name]
+                if final.parent not in self._dirs:
+                    final.parent.mkdir(parents=True, exist_ok=True)
+                    self._dirs.add(final.parent)
                 tmps[name] = final.with_name(f".{final.name}.{secrets.token_hex(4)}.tmp")
-                _write_parquet(tmps[name], table.replace_schema_metadata(meta))
+                _write_parquet(tmps[name], files[name])
             current = "segments"
-            self.path("segments", task).unlink(missing_ok=True)  # not done until renamed
+            finals["segments"].unlink(missing_ok=True)  # not done until renamed
             for name in TABLES:
                 current = name
-                os.replace(tmps.pop(name), self.path(name, task))
+                os.replace(tmps.pop(name), finals[name])
         except OSError as exc:
             for tmp in tmps.values():
                 tmp.unlink(missing_ok=True)
             self.remove_result(task)
-            raise StoreWriteError(self.path(current, task), exc) from None
+            if isinstance(exc, FileNotFoundError):  # a route folder removed meanwhile
+                self._dirs.discard(finals[current].parent)
+            raise StoreWriteError(finals[current], exc) from None
         except BaseException:
             for tmp in tmps.values():
                 tmp.unlink(missing_ok=True)
@@ -241,7 +277,7 @@ class ResultStore:
         path = self.outdir / f"{name}.parquet"
         tmp = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp")
         try:
-            _write_parquet(tmp, table)
+            _write_parquet(tmp, _parquet_bytes(table))
             os.replace(tmp, path)
         except OSError as exc:
             tmp.unlink(missing_ok=True)
@@ -266,8 +302,17 @@ class ResultStore:
         return t.append_column("route", pa.array([task.route] * t.num_rows, pa.string()))
 
 
-def _write_parquet(path: Path, table: pa.Table) -> None:
-    pq.write_table(table, path, write_page_checksum=True)
+def _parquet_bytes(table: pa.Table) -> bytes:
+    """The Parquet file of ``table`` (with page checksums), in memory."""
+    sink = pa.BufferOutputStream()
+    pq.write_table(table, sink, write_page_checksum=True)
+    return bytes(sink.getvalue().to_pybytes())
+
+
+def _write_parquet(path: Path, data: bytes) -> None:
+    """Write the bytes of a Parquet file (:meth:`ResultEncoder.encode`) to ``path``."""
+    with open(path, "wb") as fh:
+        fh.write(data)
 
 
 def _reason(exc: BaseException) -> str:
