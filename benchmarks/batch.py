@@ -33,7 +33,8 @@ Each timed run also prints where the time goes (:func:`stage_breakdown`): the se
 stage that every worker measured around each stage of
 :func:`roadvib.batch.compute.compute_file` (``FileResult.timings``: read, checks, IRI,
 ride quality, long wave, PSD, ISO 8608 fit, response, comfort, locate, building the
-tables) plus the driver's write, in ms per file and as shares of the run's worker time
+tables, and encoding them into the stored Parquet bytes, in the worker) plus the driver's
+write, in ms per file and as shares of the run's worker time
 (wall time x workers); the rest is the executor's overhead (starting processes, pickling,
 scheduling, and with 2 workers on 2 cores the driver's share of the CPUs).
 
@@ -94,7 +95,7 @@ def generate(folder: Path, n: int) -> None:
 STAGES = {"read": "read", "check": "checks", "iri": "IRI", "ride": "ride quality",
           "long_wave": "long wave", "spectrum": "PSD", "iso8608": "ISO 8608 fit",
           "response": "response", "comfort": "comfort", "locate": "locate",
-          "tables": "tables", "write": "write (driver)"}
+          "tables": "tables", "encode": "encode Parquet", "write": "write (driver)"}
 
 
 def stage_breakdown(timings: list[dict[str, float]], wall_s: float, workers: int) -> str:

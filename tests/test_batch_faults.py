@@ -143,9 +143,9 @@ def test_crash_inside_the_store_steps_then_resume(tmp_path: Path, survey: Path,
         if steps["n"] == steps["at"]:
             raise _Crash
 
-    def write(path: Path, table: pa.Table) -> None:
+    def write(path: str, data: bytes) -> None:
         step()
-        real["write"](path, table)
+        real["write"](path, data)
 
     def replace(a: str | os.PathLike[str], b: str | os.PathLike[str]) -> None:
         step()

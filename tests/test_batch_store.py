@@ -180,11 +180,11 @@ def test_disk_full_on_one_file_is_recorded_and_the_batch_goes_on(
 
     real = store._write_parquet
 
-    def full(path: Path, table: object) -> None:
-        if "p1-" in path.name:
-            path.write_bytes(b"PAR1 partial")
-            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), str(path))
-        real(path, table)  # type: ignore[arg-type]
+    def full(path: str, data: bytes) -> None:
+        if "p1-" in Path(path).name:
+            Path(path).write_bytes(b"PAR1 partial")
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC), path)
+        real(path, data)
 
     monkeypatch.setattr(store, "_write_parquet", full)
     out = tmp_path / "out"

@@ -156,13 +156,21 @@ class ResultStore:
         self.config_hash = config_hash
         self.config_json = config_json
         self.encoder = ResultEncoder(config_hash, config_json)
-        self._dirs: set[Path] = set()  # route folders made by this run (one mkdir each)
+        self._folders: dict[tuple[str, str], str] = {}
+        self._made: set[str] = set()  # route folders made by this run (one mkdir each)
 
     # ------------------------------------------------------------------ paths
     def path(self, table: str, task: FileTask) -> Path:
         """Parquet file of ``table`` (``segments`` or ``response``) for ``task``."""
-        route = urllib.parse.quote(task.route, safe="") or "_"
-        return self.outdir / table / f"route={route}" / f"{task.key}.parquet"
+        return Path(self._folder(table, task.route), f"{task.key}.parquet")
+
+    def _folder(self, table: str, route: str) -> str:
+        """Folder of ``table``'s files of ``route`` (made once per run when writing)."""
+        folder = self._folders.get((table, route))
+        if folder is None:
+            quoted = urllib.parse.quote(route, safe="") or "_"
+            folder = self._folders[table, route] = os.path.join(self.outdir, table, f"route={quoted}")
+        return folder
 
     def _result_files(self) -> list[Path]:
         return [p for t in TABLES for p in (self.outdir / t).glob("route=*/*.parquet")]
@@ -232,33 +240,34 @@ class ResultStore:
         StoreWriteError
             A file cannot be written; the input then has no stored rows at all.
         """
-        finals = {name: self.path(name, task) for name in TABLES}
-        tmps: dict[str, Path] = {}
+        key = task.key
+        folders = {name: self._folder(name, task.route) for name in TABLES}
+        finals = {name: os.path.join(folders[name], f"{key}.parquet") for name in TABLES}
+        tmps: dict[str, str] = {}
         current = ""
         try:
             for name in TABLES:
                 current = name
-                final = finals[name]
-                if final.parent not in self._dirs:
-                    final.parent.mkdir(parents=True, exist_ok=True)
-                    self._dirs.add(final.parent)
-                tmps[name] = final.with_name(f".{final.name}.{secrets.token_hex(4)}.tmp")
+                if folders[name] not in self._made:
+                    os.makedirs(folders[name], exist_ok=True)
+                    self._made.add(folders[name])
+                tmps[name] = os.path.join(folders[name], f".{key}.parquet.{secrets.token_hex(4)}.tmp")
                 _write_parquet(tmps[name], files[name])
             current = "segments"
-            finals["segments"].unlink(missing_ok=True)  # not done until renamed
+            _unlink(finals["segments"])  # not done until renamed
             for name in TABLES:
                 current = name
                 os.replace(tmps.pop(name), finals[name])
         except OSError as exc:
             for tmp in tmps.values():
-                tmp.unlink(missing_ok=True)
+                _unlink(tmp)
             self.remove_result(task)
             if isinstance(exc, FileNotFoundError):  # a route folder removed meanwhile
-                self._dirs.discard(finals[current].parent)
+                self._made.discard(folders[current])
             raise StoreWriteError(finals[current], exc) from None
         except BaseException:
             for tmp in tmps.values():
-                tmp.unlink(missing_ok=True)
+                _unlink(tmp)
             raise
 
     def remove_result(self, task: FileTask) -> None:
@@ -309,7 +318,14 @@ def _parquet_bytes(table: pa.Table) -> bytes:
     return bytes(sink.getvalue().to_pybytes())
 
 
-def _write_parquet(path: Path, data: bytes) -> None:
+def _unlink(path: str) -> None:
+    try:
+        os.unlink(path)
+    except FileNotFoundError:
+        pass
+
+
+def _write_parquet(path: str | Path, data: bytes) -> None:
     """Write the bytes of a Parquet file (:meth:`ResultEncoder.encode`) to ``path``."""
     with open(path, "wb") as fh:
         fh.write(data)
