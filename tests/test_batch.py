@@ -446,6 +446,45 @@ def test_pool_workers_run_one_blas_thread(monkeypatch: pytest.MonkeyPatch) -> No
     monkeypatch.setenv("OPENBLAS_NUM_THREADS", "2")
     assert list(run_local(_blas_threads, [1, 2], workers=2)) == ["2", "2"]
 
+class _MarkOnTeardown:
+    """Writes its file when the interpreter's teardown deletes it."""
+
+    def __init__(self, path: str) -> None:
+        self.path = path
+        self.open = open  # module globals may be gone when the teardown deletes it
+
+    def __del__(self) -> None:
+        with self.open(self.path, "w") as fh:
+            fh.write("torn down")
+
+
+_KEPT: list[_MarkOnTeardown] = []
+
+
+def _keep_until_teardown(path: str) -> int:
+    _KEPT.append(_MarkOnTeardown(path))
+    return os.getpid()
+
+
+def test_pool_workers_end_without_the_interpreter_teardown(tmp_path: Path) -> None:
+    """Once the pool shuts down, its workers leave with ``os._exit`` (the teardown of
+    numba, llvmlite and scipy took 0.5-1 s, and the pool waited for it at the end of every
+    batch); every result is delivered first. Control: a plain spawned process of the same
+    function does tear down (the mark is written), so the check can fail."""
+    import multiprocessing
+
+    from roadvib.batch.executors import run_local
+
+    control = str(tmp_path / "control")
+    proc = multiprocessing.get_context("spawn").Process(target=_keep_until_teardown, args=(control,))
+    proc.start()
+    proc.join(60)
+    assert proc.exitcode == 0 and Path(control).read_text() == "torn down"
+    marks = [str(tmp_path / f"m{i}") for i in range(4)]
+    assert len(list(run_local(_keep_until_teardown, marks, workers=2))) == 4
+    assert not [m for m in marks if Path(m).exists()]
+
+
 def test_receptance_cache_gives_the_uncached_tables(survey: Path,
                                                     monkeypatch: pytest.MonkeyPatch) -> None:
     """The receptance is solved once per vehicle and frequency grid of a file (the response

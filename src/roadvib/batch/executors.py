@@ -72,6 +72,28 @@ def _die_with_parent(parent_pid: int) -> None:
     threading.Thread(target=watch, name="roadvib-parent-watch", daemon=True).start()
 
 
+def _exit_without_teardown() -> None:
+    """``atexit`` hook of a pool worker: leave at once with ``os._exit(0)``.
+
+    When the pool shuts down, a spawned worker returns from its loop (its results sent,
+    its queues flushed by :mod:`multiprocessing`, no file of its own open) and then
+    ``sys.exit`` tears the interpreter down, module by module: 0.5-1 s with numba, llvmlite
+    and scipy loaded, during which :meth:`ProcessPoolExecutor.shutdown` waits (measured:
+    0.5-1.1 s at the end of every batch, i.e. 2-4 ms per file of a 500-file run on 2
+    workers). Registered last, this hook runs first and skips that teardown.
+    """
+    os._exit(0)
+
+
+def _init_worker(parent_pid: int) -> None:
+    """Initializer of a pool worker: :func:`_die_with_parent`, and
+    :func:`_exit_without_teardown` at its end."""
+    import atexit
+
+    _die_with_parent(parent_pid)
+    atexit.register(_exit_without_teardown)
+
+
 #: Environment of the pool's worker processes: one thread per BLAS / OpenMP library, as
 #: dask's nanny gives its workers (``distributed.nanny.pre-spawn-environ``): each worker is
 #: one process meant for one CPU, and the pool and a cluster then run a file the same way.
@@ -114,7 +136,8 @@ def run_local(
 
     Workers are started with the ``spawn`` method (no inherited threads or locks) and end
     with the driver: on Linux by a parent-death signal, elsewhere within a second (see
-    :func:`_die_with_parent`); when the driver stops iterating through an exception
+    :func:`_die_with_parent`), and skip the interpreter's teardown when the pool shuts down
+    (:func:`_exit_without_teardown`); when the driver stops iterating through an exception
     (``KeyboardInterrupt``, ``SystemExit`` from SIGTERM), the workers are killed at once.
     When a task raises, or its worker process dies, ``on_error(item, exception)`` gives its
     result (without it the exception propagates); a dead worker breaks the pool, so every
@@ -142,7 +165,7 @@ def _run_pool(
 
     def new_pool() -> cf.ProcessPoolExecutor:
         return cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx,
-                                      initializer=_die_with_parent, initargs=(os.getpid(),))
+                                      initializer=_init_worker, initargs=(os.getpid(),))
 
     pool = new_pool()
     pending: dict[cf.Future[R], T] = {}
