@@ -520,3 +520,19 @@ def test_stage_timings_are_reported_per_file(survey: Path) -> None:
     assert {"read", "check", "iri", "spectrum", "iso8608", "response", "tables"} <= set(t)
     assert all(v >= 0 for v in t.values())
     assert sum(t.values()) <= res.stats["seconds"]
+
+
+@pytest.mark.parametrize("n_files", [0, 1, 8, 9, 13, 30, 101])
+def test_pool_chunks_cover_every_file_once_and_end_one_by_one(n_files: int) -> None:
+    """The pool's tasks: every file once, in order; four per task, except the last
+    ``4 * workers`` files, one per task."""
+    from roadvib.batch.runner import POOL_FILES_PER_TASK, pool_chunks
+
+    todo = [FileTask(path=f"/x/f{i}.csv", route="r") for i in range(n_files)]
+    chunks = pool_chunks(todo, 2)
+    assert [t for c in chunks for t in c] == todo
+    sizes = [len(c) for c in chunks]
+    tail = min(n_files, 8)
+    assert sizes[len(sizes) - tail:] == [1] * tail
+    assert all(1 <= k <= POOL_FILES_PER_TASK for k in sizes)
+    assert sizes.count(POOL_FILES_PER_TASK) == (n_files - tail) // POOL_FILES_PER_TASK

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 from roadvib.batch.compute import FileResult, compute_file
 from roadvib.batch.config import BatchConfig
-from roadvib.batch.executors import SchedulerLostError, connect_dask, run_tasks
+from roadvib.batch.executors import SchedulerLostError, connect_dask, default_workers, run_tasks
 from roadvib.batch.inputs import FileTask, collect_inputs, input_identity
 from roadvib.batch.lock import OutdirLock
 from roadvib.batch.store import ResultEncoder, ResultStore, StoreWriteError
@@ -311,23 +311,37 @@ def compute_encoded_files(tasks: list[FileTask], config: BatchConfig,
     return [compute_encoded(t, config, encoder) for t in tasks]
 
 
+#: Files per local-pool task, except the last ones (a pool task costs the driver about
+#: 0.2-0.4 ms of pickling and thread hand-offs, measured: four files share that).
+POOL_FILES_PER_TASK = 4
+
+
+def pool_chunks(todo: list[FileTask], workers: int) -> list[list[FileTask]]:
+    """The local pool's tasks: :data:`POOL_FILES_PER_TASK` files each, then the last
+    ``4 * workers`` files one per task, so that the workers finish together (a worker
+    never idles at the end while another computes a whole chunk)."""
+    head = max(0, len(todo) - 4 * workers)
+    chunks = [todo[i:min(i + POOL_FILES_PER_TASK, head)] for i in range(0, head, POOL_FILES_PER_TASK)]
+    return chunks + [[t] for t in todo[head:]]
+
+
 def _results(todo: list[FileTask], config: BatchConfig, encoder: ResultEncoder, *,
              workers: int | None, client: Any, lost_after_s: float) -> Iterator[Encoded]:
-    """The results of ``todo`` in completion order: one file per pool task, or a few files
-    per cluster task (:func:`dask_files_per_task`; a task whose worker died fails its files)."""
-    if client is None:
-        def failed_one(task: FileTask, exc: BaseException) -> Encoded:
-            return _worker_failure(task, exc), None
-
-        yield from run_tasks(compute_encoded, todo, workers=workers, args=(config, encoder),
-                             on_error=failed_one)
-        return
-    size = dask_files_per_task(len(todo), sum(client.nthreads().values()))
-    chunks = [todo[i:i + size] for i in range(0, len(todo), size)]
-
+    """The results of ``todo`` in completion order: a few files per pool task
+    (:func:`pool_chunks`; one by one with one worker, in this process) or per cluster task
+    (:func:`dask_files_per_task`); a task whose worker died fails its files."""
     def failed(chunk: list[FileTask], exc: BaseException) -> list[Encoded]:
         return [(_worker_failure(t, exc), None) for t in chunk]
 
+    if client is None:
+        n = workers or default_workers()
+        chunks = pool_chunks(todo, n) if n > 1 else [[t] for t in todo]
+        for batch in run_tasks(compute_encoded_files, chunks, workers=n, args=(config, encoder),
+                               on_error=failed):
+            yield from batch
+        return
+    size = dask_files_per_task(len(todo), sum(client.nthreads().values()))
+    chunks = [todo[i:i + size] for i in range(0, len(todo), size)]
     for batch in run_tasks(compute_encoded_files, chunks, client=client, args=(config, encoder),
                            on_error=failed, lost_after_s=lost_after_s):
         yield from batch
