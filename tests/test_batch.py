@@ -536,3 +536,32 @@ def test_pool_chunks_cover_every_file_once_and_end_one_by_one(n_files: int) -> N
     assert sizes[len(sizes) - tail:] == [1] * tail
     assert all(1 <= k <= POOL_FILES_PER_TASK for k in sizes)
     assert sizes.count(POOL_FILES_PER_TASK) == (n_files - tail) // POOL_FILES_PER_TASK
+
+
+def test_a_result_that_cannot_be_encoded_fails_its_file_only(
+    tmp_path: Path, survey: Path, reference: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The worker encodes the Parquet bytes; a failure there (a bug, not the disk) is that
+    file's error (stage ``write``, no rows kept), the others are stored as without it."""
+    from roadvib.batch.store import ResultEncoder
+
+    out = tmp_path / "out"
+    assert run_batch([survey], out, load_config(), workers=1).n_done == 4
+    real = ResultEncoder.encode
+    victim = sorted(collect_inputs([survey]), key=lambda t: t.path)[1]
+
+    def encode(self: ResultEncoder, task: FileTask, *a: object, **kw: object) -> dict[str, bytes]:
+        if task.path == victim.path:
+            raise ValueError("cannot encode")
+        return real(self, task, *a, **kw)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(ResultEncoder, "encode", encode)
+    rep = run_batch([survey], out, load_config(), workers=1)
+    assert (rep.n_done, rep.n_failed) == (3, 1)
+    assert rep.errors == [{"file": victim.path, "route": victim.route, "stage": "write",
+                           "message": "ValueError: cannot encode"}]
+    assert not list(out.rglob(f"{victim.key}.parquet"))  # its rows of the first run are gone
+    ref = read_dataset(reference / "segments").to_pydict()
+    got = read_dataset(out / "segments").to_pydict()
+    keep = [i for i, f in enumerate(ref["file"]) if f != victim.path]
+    assert got == {k: [v[i] for i in keep] for k, v in ref.items()}
