@@ -11,7 +11,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
@@ -298,17 +297,17 @@ def test_writer_crash_leaves_no_partial_file_and_resume_completes(
 ) -> None:
     import roadvib.batch.store as store
 
-    real = store.pq.write_table
+    real = store._write_parquet
     calls = {"n": 0}
 
-    def crashing(table: pa.Table, where: str, **kw: object) -> None:
+    def crashing(where: Path, data: bytes) -> None:
         calls["n"] += 1
-        if calls["n"] == 4:  # second file's response table: half written, then "crash"
-            Path(where).write_bytes(b"PAR1 half a file")
+        if calls["n"] == 4:  # second file's segments table: half written, then "crash"
+            Path(where).write_bytes(data[: len(data) // 2])
             raise KeyboardInterrupt("simulated crash while writing")
-        real(table, where, **kw)
+        real(where, data)
 
-    monkeypatch.setattr(store.pq, "write_table", crashing)
+    monkeypatch.setattr(store, "_write_parquet", crashing)
     out = tmp_path / "out"
     with pytest.raises(KeyboardInterrupt):
         run_batch([survey], out, load_config(), workers=1)
@@ -317,7 +316,7 @@ def test_writer_crash_leaves_no_partial_file_and_resume_completes(
     assert len([p for p in files if p.name.endswith(".parquet") and "route=" in str(p)]) == 2
     assert not [p for p in files if p.name.endswith(".tmp")]  # the half files were removed
     assert len((out / "summary.csv").read_text().splitlines()) == 2  # what finished: file 1
-    monkeypatch.setattr(store.pq, "write_table", real)
+    monkeypatch.setattr(store, "_write_parquet", real)
     rep = run_batch([survey], out, load_config(), workers=1, resume=True)
     assert (rep.n_skipped, rep.n_done) == (1, 3)
     _same_dataset(out, reference)
@@ -447,6 +446,45 @@ def test_pool_workers_run_one_blas_thread(monkeypatch: pytest.MonkeyPatch) -> No
     monkeypatch.setenv("OPENBLAS_NUM_THREADS", "2")
     assert list(run_local(_blas_threads, [1, 2], workers=2)) == ["2", "2"]
 
+class _MarkOnTeardown:
+    """Writes its file when the interpreter's teardown deletes it."""
+
+    def __init__(self, path: str) -> None:
+        self.path = path
+        self.open = open  # module globals may be gone when the teardown deletes it
+
+    def __del__(self) -> None:
+        with self.open(self.path, "w") as fh:
+            fh.write("torn down")
+
+
+_KEPT: list[_MarkOnTeardown] = []
+
+
+def _keep_until_teardown(path: str) -> int:
+    _KEPT.append(_MarkOnTeardown(path))
+    return os.getpid()
+
+
+def test_pool_workers_end_without_the_interpreter_teardown(tmp_path: Path) -> None:
+    """Once the pool shuts down, its workers leave with ``os._exit`` (the teardown of
+    numba, llvmlite and scipy took 0.5-1 s, and the pool waited for it at the end of every
+    batch); every result is delivered first. Control: a plain spawned process of the same
+    function does tear down (the mark is written), so the check can fail."""
+    import multiprocessing
+
+    from roadvib.batch.executors import run_local
+
+    control = str(tmp_path / "control")
+    proc = multiprocessing.get_context("spawn").Process(target=_keep_until_teardown, args=(control,))
+    proc.start()
+    proc.join(60)
+    assert proc.exitcode == 0 and Path(control).read_text() == "torn down"
+    marks = [str(tmp_path / f"m{i}") for i in range(4)]
+    assert len(list(run_local(_keep_until_teardown, marks, workers=2))) == 4
+    assert not [m for m in marks if Path(m).exists()]
+
+
 def test_receptance_cache_gives_the_uncached_tables(survey: Path,
                                                     monkeypatch: pytest.MonkeyPatch) -> None:
     """The receptance is solved once per vehicle and frequency grid in a worker (the response
@@ -490,3 +528,48 @@ def test_stage_timings_are_reported_per_file(survey: Path) -> None:
     assert {"read", "check", "iri", "spectrum", "iso8608", "response", "tables"} <= set(t)
     assert all(v >= 0 for v in t.values())
     assert sum(t.values()) <= res.stats["seconds"]
+
+
+@pytest.mark.parametrize("n_files", [0, 1, 8, 9, 13, 30, 101])
+def test_pool_chunks_cover_every_file_once_and_end_one_by_one(n_files: int) -> None:
+    """The pool's tasks: every file once, in order; four per task, except the last
+    ``4 * workers`` files, one per task."""
+    from roadvib.batch.runner import POOL_FILES_PER_TASK, pool_chunks
+
+    todo = [FileTask(path=f"/x/f{i}.csv", route="r") for i in range(n_files)]
+    chunks = pool_chunks(todo, 2)
+    assert [t for c in chunks for t in c] == todo
+    sizes = [len(c) for c in chunks]
+    tail = min(n_files, 8)
+    assert sizes[len(sizes) - tail:] == [1] * tail
+    assert all(1 <= k <= POOL_FILES_PER_TASK for k in sizes)
+    assert sizes.count(POOL_FILES_PER_TASK) == (n_files - tail) // POOL_FILES_PER_TASK
+
+
+def test_a_result_that_cannot_be_encoded_fails_its_file_only(
+    tmp_path: Path, survey: Path, reference: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The worker encodes the Parquet bytes; a failure there (a bug, not the disk) is that
+    file's error (stage ``write``, no rows kept), the others are stored as without it."""
+    from roadvib.batch.store import ResultEncoder
+
+    out = tmp_path / "out"
+    assert run_batch([survey], out, load_config(), workers=1).n_done == 4
+    real = ResultEncoder.encode
+    victim = sorted(collect_inputs([survey]), key=lambda t: t.path)[1]
+
+    def encode(self: ResultEncoder, task: FileTask, *a: object, **kw: object) -> dict[str, bytes]:
+        if task.path == victim.path:
+            raise ValueError("cannot encode")
+        return real(self, task, *a, **kw)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(ResultEncoder, "encode", encode)
+    rep = run_batch([survey], out, load_config(), workers=1)
+    assert (rep.n_done, rep.n_failed) == (3, 1)
+    assert rep.errors == [{"file": victim.path, "route": victim.route, "stage": "write",
+                           "message": "ValueError: cannot encode"}]
+    assert not list(out.rglob(f"{victim.key}.parquet"))  # its rows of the first run are gone
+    ref = read_dataset(reference / "segments").to_pydict()
+    got = read_dataset(out / "segments").to_pydict()
+    keep = [i for i, f in enumerate(ref["file"]) if f != victim.path]
+    assert got == {k: [v[i] for i in keep] for k, v in ref.items()}
