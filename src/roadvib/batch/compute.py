@@ -74,7 +74,7 @@ from roadvib.vehicle.frf import FRF
 if TYPE_CHECKING:
     from roadvib.io.stream import ProfileReader
 
-__all__ = ["FileResult", "compute_file", "compute_files", "segment_grid"]
+__all__ = ["FileResult", "compute_file", "segment_grid"]
 
 _LABEL_COLUMNS = [("file", pa.string()), ("route", pa.string()), ("direction", pa.string()),
                   ("date", pa.string())]
@@ -102,8 +102,8 @@ class FileResult:
     timings
         Seconds spent in each stage of this file (``read``, ``check``, ``iri``, ``ride``,
         ``long_wave``, ``spectrum``, ``iso8608``, ``response``, ``comfort``, ``locate``,
-        ``tables``), measured in the worker with :func:`time.perf_counter`; the driver adds
-        ``write``. Not stored (``benchmarks/batch.py`` prints the breakdown).
+        ``tables``), measured in the worker with :func:`time.perf_counter`; the runner adds
+        ``encode`` (the Parquet bytes, in the worker) and ``write`` (the driver). Not stored (``benchmarks/batch.py`` prints the breakdown).
     """
 
     task: FileTask
@@ -711,12 +711,6 @@ def compute_file(task: FileTask, config: BatchConfig) -> FileResult:
         result.tables = None
     result.stats["seconds"] = time.perf_counter() - t0
     return result
-
-
-def compute_files(tasks: list[FileTask], config: BatchConfig) -> list[FileResult]:
-    """:func:`compute_file` of each task, in order (one cluster task for several files, so
-    that the scheduling and transfer cost of a task is shared by them)."""
-    return [compute_file(t, config) for t in tasks]
 
 
 def _analyse(source: Profile | ProfileReader, config: BatchConfig, task: FileTask,
