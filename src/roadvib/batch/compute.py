@@ -386,29 +386,37 @@ class _Tables:
             self.logg = np.log(np.maximum(g, self.tiny))
             self.logn = np.log(self.n)
 
-    def _interp(self, xq: np.ndarray) -> np.ndarray:
-        """``numpy.interp(xq, logn, logg[t])`` for every table ``t`` at once, ``(tables,
-        *xq.shape)``; ``xq`` lies within ``[logn[0], logn[-1]]``."""
-        xp, fp = self.logn, self.logg
-        x = xq.ravel()
-        j = np.clip(np.searchsorted(xp, x, side="right") - 1, 0, xp.size - 2)
-        slope = (fp[:, 1:] - fp[:, :-1]) / (xp[1:] - xp[:-1])  # as numpy.interp's slopes
-        out = slope[:, j] * (x - xp[j]) + fp[:, j]
-        on_node = x == xp[j]
-        out[:, on_node] = fp[:, j[on_node]]
-        last = x == xp[-1]
-        out[:, last] = fp[:, -1:]
-        return out.reshape(fp.shape[0], *xq.shape)
-
-    def temporal_psd(self, frequency_hz: np.ndarray, speed_m_s: float | np.ndarray) -> np.ndarray:
-        """``S(f; V) = Gd(f/V)/V`` of every table, m²/Hz, shape ``(tables, *broadcast(f, V))``."""
+    def plan(self, frequency_hz: np.ndarray, speed_m_s: float | np.ndarray) -> tuple[Any, ...]:
+        """What :meth:`temporal_psd` needs of the query alone (the spatial frequencies
+        ``f/V``, their interval on the grid, the masks): it depends on the grid and the
+        query, not on the tables, so a batch keeps it for every file on that grid."""
         v = np.asarray(speed_m_s, dtype=float)
         n_arr = np.asarray(frequency_hz, dtype=float) / v
         lo, hi = self.support
+        xp = self.logn
         with np.errstate(divide="ignore"):
             xq = np.log(np.clip(n_arr, lo, hi))
-        out = np.exp(self._interp(xq))
-        out = np.where((n_arr < lo) | (n_arr > hi), 0.0, out)
+        x = xq.ravel()
+        j = np.clip(np.searchsorted(xp, x, side="right") - 1, 0, xp.size - 2)
+        on_node = x == xp[j]
+        return (v, xq.shape, j, x - xp[j], on_node, j[on_node], x == xp[-1], (n_arr < lo) | (n_arr > hi))
+
+    def temporal_psd(self, frequency_hz: np.ndarray, speed_m_s: float | np.ndarray, *,
+                     plan: tuple[Any, ...] | None = None) -> np.ndarray:
+        """``S(f; V) = Gd(f/V)/V`` of every table, m²/Hz, shape ``(tables, *broadcast(f, V))``
+        (``plan``: :meth:`plan` of the same query, or computed here).
+
+        The log-log interpolation is :func:`numpy.interp`'s arithmetic on ``log Gd`` over
+        ``log n`` (its slopes, the exact node and end values), for all tables at once."""
+        v, shape, j, dxq, on_node, j_node, last, outside = (
+            self.plan(frequency_hz, speed_m_s) if plan is None else plan)
+        fp = self.logg
+        slope = (fp[:, 1:] - fp[:, :-1]) / (self.logn[1:] - self.logn[:-1])  # numpy.interp's slopes
+        out = slope[:, j] * dxq + fp[:, j]
+        out[:, on_node] = fp[:, j_node]
+        out[:, last] = fp[:, -1:]
+        out = np.exp(out.reshape(fp.shape[0], *shape))
+        out = np.where(outside, 0.0, out)
         return np.where(out <= self.tiny * 10, 0.0, out) / v
 
 
@@ -458,7 +466,10 @@ def _response(chunk: Profile, config: BatchConfig, models: dict[str, VehicleMode
             if gkey not in grids:
                 grids[gkey] = _Grid(model, outs, v, band, tab.support)
             g = grids[gkey]
-            rms_all = g.rms(tab.temporal_psd(g.f[None, :], v[:, None]))  # (rows, V, f) -> (rows, o, V)
+            pkey: tuple[Any, ...] = ("psd plan", key, "response", label)
+            if pkey not in grids:
+                grids[pkey] = tab.plan(g.f[None, :], v[:, None])
+            rms_all = g.rms(tab.temporal_psd(g.f[None, :], v[:, None], plan=grids[pkey]))  # (rows, o, V)
             for i, (j, k) in enumerate(mem):
                 resp_mod.warn_if_wheel_lifts_off(outs, rms_all[i], speeds_m_s=v)
                 res[j, k, label] = (rms_all[i], (g.n1e, g.n2e))
@@ -475,7 +486,10 @@ def _response(chunk: Profile, config: BatchConfig, models: dict[str, VehicleMode
                     if (mem[idx[0]][0], mem[idx[0]][1], label) in roads:
                         psds = np.stack([roads[mem[i][0], mem[i][1], label].temporal_psd(f, vv) for i in idx])
                     else:
-                        psds = tables[key].temporal_psd(f, vv)[idx]
+                        pkey = ("psd plan", key, f.tobytes(), float(vv))
+                        if pkey not in grids:
+                            grids[pkey] = tables[key].plan(f, vv)
+                        psds = tables[key].temporal_psd(f, vv, plan=grids[pkey])[idx]
                     ckey = ("comfort", label, f.tobytes(), float(vv))
                     if ckey not in grids:
                         grids[ckey] = comfort_mod.SeatComfortRows(model, f, vv)
@@ -491,7 +505,8 @@ def _response(chunk: Profile, config: BatchConfig, models: dict[str, VehicleMode
                 rms = res[j, k, label][0]
                 for iv, vv in enumerate(speeds):
                     aw, cls = comfort[j, k, label, iv]
-                    aw_max[j] = np.nanmax([aw_max[j], aw])
+                    if not (math.isnan(aw) or aw <= aw_max[j]):  # nanmax of the speeds' a_v
+                        aw_max[j] = aw
                     values = [seg0 + j, _TRACKS[k], float(a), float(b), label, float(vv * 3.6),
                               *(float(rms[outs.index(o), iv]) if o in outs else None
                                 for o in RESPONSE_OUTPUTS), aw, cls]

@@ -353,9 +353,19 @@ class PowerPlan:
     """:func:`weighted_power` with uncorrelated tracks, prepared for one set of receptances,
     speeds and output weights: the pair products ``Y_j Y_k*`` of all input pairs (the matrix
     ``P``, ``(…·o, blocks·f)``) and the delay phases ``cos, sin(ω Δx/V)`` of each distinct
-    offset difference ``Δx`` are formed once; each call then builds the weight blocks of its
-    roads and does the one matrix product. The results are those of :func:`weighted_power`
-    bit for bit (the same operations in the same order).
+    offset difference ``Δx`` are formed once. Each call then evaluates its roads in one of
+    two ways, chosen by size alone (so a given plan always takes the same one):
+
+    * a large sweep (many parameter sets x speeds x frequencies, e.g. ``benchmarks/frf.py``)
+      builds the weight blocks of its roads and does the one matrix product
+      ``(…·o, blocks·f) @ (blocks·f, R·V)`` (BLAS at DGEMM speed);
+    * a small one (at most :attr:`folded_limit` values of ``(…·o) x V x f``, e.g. a batch:
+      one vehicle, a few outputs and speeds, many segments) folds the phases into the pair
+      products once, ``Q[(…, o), V, f] = Σ_blocks P · phase``, and each call is the
+      contraction ``Σ_f Q W`` per speed (a batched matrix product): no weight blocks are
+      written, and a call reads its weights once.
+
+    Both are :func:`weighted_power`, equal to round-off (the sums associate differently).
 
     Parameters
     ----------
@@ -407,6 +417,19 @@ class PowerPlan:
         if output_weights is not None:
             P.reshape(-1, self.no, self.n_blocks, nf)[...] *= np.asarray(output_weights, dtype=float)[None, :, None, :]
         self.P = P
+        self.folded: np.ndarray | None = None
+        if P.shape[0] * nv * nf <= self.folded_limit:
+            Pb = P.reshape(P.shape[0], self.n_blocks, nf)
+            Q = np.zeros((nv, P.shape[0], nf))
+            for r, i, cos, sin in self.phases:
+                if i < 0:
+                    Q += Pb[None, :, r, :]
+                else:
+                    Q += Pb[None, :, r, :] * cos[:, None, :] + Pb[None, :, i, :] * sin[:, None, :]
+            self.folded = Q  # (V, rows, f)
+
+    #: Largest ``rows x V x f`` evaluated by the folded contraction (else the one GEMM).
+    folded_limit = 1 << 20
 
     def __call__(self, weights: np.ndarray) -> np.ndarray:
         """``Σ_f W |Σ_j Y_j e^{−iωx_j/V}|²`` for the weights ``W`` ``(V, f)``, ``(f,)`` or
@@ -418,6 +441,10 @@ class PowerPlan:
             return np.zeros((*roads, *lead, no, nv))
         Wr = np.broadcast_to(W, (*roads, nv, nf)).reshape(-1, nv, nf)  # (R, V, f)
         nr = Wr.shape[0]
+        if self.folded is not None:  # Σ_f Q[v, q, f] W[r, v, f], a matrix product per speed
+            prod = np.matmul(self.folded, np.moveaxis(Wr, 0, -1))  # (V, rows, R)
+            out = np.moveaxis(prod, 0, -1).reshape(*lead, no, nr, nv)
+            return np.moveaxis(out, -2, 0).reshape(*roads, *lead, no, nv)
         # the weights of each block, stored as (R, V, blocks, f): every road's and speed's
         # column of the product is a contiguous row here (the fills run along f)
         blocks = np.empty((nr, nv, self.n_blocks, nf))
