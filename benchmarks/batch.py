@@ -149,8 +149,31 @@ def timed(label: str, inputs: list, out: Path, n_workers: int, **kw: object
     return rate, timings, dt
 
 
+def read_alone(paths: list[str]) -> tuple[float, float]:
+    """CPU seconds per file of reading and parsing alone, in this process: roadvib's
+    :func:`roadvib.io.read_profile` (with its checks, as the batch reads) and, as an
+    outside reference, :func:`pyarrow.csv.read_csv` on one thread (the parser the reader
+    used before it parsed plain numbers itself); each the best of 3 passes over ``paths``."""
+    import pyarrow.csv as pcsv
+
+    from roadvib.io import read_profile
+
+    def best(fn: object) -> float:
+        times = []
+        for _ in range(3):
+            t = time.process_time()
+            for p in paths:
+                fn(p)  # type: ignore[operator]
+            times.append((time.process_time() - t) / len(paths))
+        return min(times)
+
+    opts = pcsv.ReadOptions(use_threads=False)
+    return best(read_profile), best(lambda p: pcsv.read_csv(p, read_options=opts))
+
+
 def summary(rates: dict[tuple[str, int], float],
-            runs: dict[tuple[str, int], tuple[list[dict[str, float]], float]]) -> str:
+            runs: dict[tuple[str, int], tuple[list[dict[str, float]], float]],
+            reference: tuple[float, float] | None = None) -> str:
     """The verdicts against the targets and the two network extrapolations.
 
     Parameters
@@ -159,6 +182,8 @@ def summary(rates: dict[tuple[str, int], float],
         files/s per ``(executor, workers)``.
     runs
         Per-file timings and wall time (s) of each run.
+    reference
+        :func:`read_alone` (s per file), or ``None``.
     """
     lines = []
     use_dask = ("dask", 2) in rates
@@ -180,6 +205,15 @@ def summary(rates: dict[tuple[str, int], float],
         lines.append(f"{key[0]}, {key[1]} worker(s): {1e3 * per_file:.1f} ms of worker time per file = "
                      f"{ratio:.2f}x reading and parsing it ({1e3 * read:.1f} ms; target <= "
                      f"{TARGET_READ_RATIO:g}x: {'met' if ratio <= TARGET_READ_RATIO else 'NOT met'})")
+    if reference is not None:
+        own, arrow = reference
+        for key in (("pool", 1), ("pool", 2)):
+            tims, wall = runs[key]
+            per_file = wall * key[1] / len(tims)
+            lines.append(f"{key[0]}, {key[1]} worker(s) against reading alone in one process (CPU, "
+                         f"the first 50 files): roadvib.io.read_profile {1e3 * own:.1f} ms "
+                         f"-> {per_file / own:.2f}x; pyarrow.csv.read_csv of the same file (1 thread, "
+                         f"parse only) {1e3 * arrow:.1f} ms -> {per_file / arrow:.2f}x")
     minutes = NETWORK_KM / best2 / 60.0
     lines.append(f"{NETWORK_KM:,.0f} km network (1 km files) on this 2-core machine at {best2:.2f} files/s: "
                  f"{minutes:.1f} min")
@@ -220,8 +254,9 @@ def main(n_files: int = 500, use_dask: bool = True) -> None:
                 rate, tims, dt = timed(f"dask LocalCluster, {w} worker(s)", tasks,
                                        tmp / "out", w, scheduler=cluster.scheduler_address)
                 rates["dask", w], runs["dask", w] = rate, (tims, dt)
+        reference = read_alone([t.path for t in tasks[:50]])
         print()
-        print(summary(rates, runs))
+        print(summary(rates, runs, reference))
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
