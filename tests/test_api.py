@@ -44,6 +44,7 @@ NOT_RESULTS = {
     "roadvib.batch.compute.FileResult": "internal record of one batch file (stored as Parquet)",
     "roadvib.batch.inputs.FileTask": "an input file of a batch",
     "roadvib.batch.store.StoredResult": "internal record of what the batch store holds for one input",
+    "roadvib.batch.store.ResultEncoder": "batch internals: encodes a result into its stored Parquet bytes in the worker",
     "roadvib.decisions.grinding.GrindTarget": "an input target of a grinding plan",
     "roadvib.io.stream.ProfileChunk": "a piece of an input profile being read (holds a Profile)",
 }
