@@ -92,7 +92,7 @@ def generate(folder: Path, n: int) -> None:
 
 
 #: Stages in the order of the computation (names of ``FileResult.timings``) and labels.
-STAGES = {"read": "read", "check": "checks", "iri": "IRI", "ride": "ride quality",
+STAGES = {"hash": "input hash (--resume)", "read": "read", "check": "checks", "iri": "IRI", "ride": "ride quality",
           "long_wave": "long wave", "spectrum": "PSD", "iso8608": "ISO 8608 fit",
           "response": "response", "comfort": "comfort", "locate": "locate",
           "tables": "tables", "encode": "encode Parquet", "write": "write (driver)"}

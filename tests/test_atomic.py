@@ -53,13 +53,13 @@ def test_outputs_of_the_library_honour_the_umask(tmp_path: Path, umask: int) -> 
     import pyarrow as pa
 
     from roadvib import Profile
-    from roadvib.batch.store import _write_parquet
+    from roadvib.batch.store import _parquet_bytes, _write_parquet
     from roadvib.io import write_profile
 
     expected = 0o666 & ~umask
     prof = Profile(elevation=np.linspace(0.0, 0.01, 50), dx=0.25, name="t")
     paths = [write_profile(prof, tmp_path / "p.csv"), write_profile(prof, tmp_path / "p.erd")]
-    _write_parquet(tmp_path / "t.parquet", pa.table({"x": [1.0, 2.0]}))
+    _write_parquet(tmp_path / "t.parquet", _parquet_bytes(pa.table({"x": [1.0, 2.0]})))
     paths.append(tmp_path / "t.parquet")
     for p in paths:
         assert _mode(Path(p)) == expected, (p, oct(_mode(Path(p))))

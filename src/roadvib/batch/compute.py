@@ -100,7 +100,8 @@ class FileResult:
         Size, modification time and content hash of the input as read
         (:func:`~roadvib.batch.inputs.input_identity`), recorded for ``--resume``.
     timings
-        Seconds spent in each stage of this file (``read``, ``check``, ``iri``, ``ride``,
+        Seconds spent in each stage of this file (``hash`` (the input's identity), ``read``,
+        ``check``, ``iri``, ``ride``,
         ``long_wave``, ``spectrum``, ``iso8608``, ``response``, ``comfort``, ``locate``,
         ``tables``), measured in the worker with :func:`time.perf_counter`; the runner adds
         ``encode`` (the Parquet bytes, in the worker) and ``write`` (the driver). Not stored (``benchmarks/batch.py`` prints the breakdown).
@@ -685,6 +686,7 @@ def compute_file(task: FileTask, config: BatchConfig) -> FileResult:
     result = FileResult(task=task)
     stage = "read"
     result.identity = input_identity(task.path)  # before reading: an edit meanwhile is caught
+    result.timings["hash"] = time.perf_counter() - t0
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")

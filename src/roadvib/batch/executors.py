@@ -279,6 +279,8 @@ def run_dask(
     """
     import threading
 
+    from distributed.comm.core import CommClosedError
+
     try:
         limit = in_flight or max(8, 4 * sum(client.nthreads().values()))
         it = iter(items)
@@ -327,6 +329,9 @@ def run_dask(
                 try:
                     result = fut.result()
                 except Exception as exc:
+                    if isinstance(exc, CommClosedError) or client.status != "running":
+                        # the result could not be fetched: the scheduler is going, not the task
+                        raise lost(f"{type(exc).__name__}: {exc}") from None
                     if on_error is None:
                         raise
                     result = on_error(item, exc)
