@@ -227,3 +227,30 @@ def test_start_state_rule() -> None:
     x2 = quasi_static_state(car, rough, dt)
     v_first = np.linalg.solve(K, Ku @ (rough[1] - rough[0])) / dt
     assert np.max(np.abs(x2[n:] - x[n:])) < 0.05 * np.max(np.abs(v_first - x[n:]))
+
+
+@pytest.mark.parametrize("name", ["barbosa2012", "fullcar_sedan", "truck_3axle_walking_beam"])
+def test_modal_form_is_block_diagonal_at_every_speed_and_equals_the_dense_steps(name, monkeypatch):
+    """The fast path (2x2 modal blocks) holds at every speed, not only where round-off
+    happens to leave the off-block entries below 1e-13 (at 0.01 m / 33.333 m/s it did not,
+    and the dense 8x8 fallback ran 8x slower); its outputs equal the dense recursion's."""
+    from roadvib.response import timedomain as td
+
+    car = load_vehicle(name)
+    outs = car.output_names()[:2]
+    A, B, _, _ = car.state_space(outs)
+    for v in [*np.linspace(5.0, 60.0, 120).tolist(), 33.333]:
+        Phi, _, _ = discretize_foh(A, B, 0.01 / v)
+        _, _, _, lo, hi = td._modal_form(Phi)
+        assert np.all(hi - lo <= 2), v
+    x = np.arange(0.0, 300.0, 0.01)
+    road = Profile.from_arrays(np.vstack([0.01 * np.sin(2 * np.pi * x / 7.0),
+                                          0.008 * np.sin(2 * np.pi * x / 11.0)]), 0.01)
+    _, u = road_inputs(car, road)
+    fast, _ = simulate_inputs(car, u, 0.01 / 33.333, outs)
+    eye = np.eye(A.shape[0])
+    monkeypatch.setattr(td, "_modal_form", lambda Phi: (eye, eye, np.ascontiguousarray(Phi),
+                                                        np.zeros(len(Phi), np.int64),
+                                                        np.full(len(Phi), len(Phi), np.int64)))
+    dense, _ = simulate_inputs(car, u, 0.01 / 33.333, outs)
+    np.testing.assert_allclose(fast, dense, rtol=1e-9, atol=1e-12 * np.abs(dense).max())

@@ -346,7 +346,19 @@ def _modal_form(Phi: np.ndarray) -> tuple[np.ndarray, ...]:
             raise ValueError("ill-conditioned eigenvectors")
         Tinv = np.linalg.inv(T)
         D = Tinv @ Phi @ T
-        mask = np.abs(D) > 1e-13 * np.abs(D).max()
+        # the blocks of cdf2rdf's form: 2x2 for a complex pair (adjacent), 1x1 for a real
+        # eigenvalue; what round-off leaves outside them (~cond(T) 1e-16) is dropped, and
+        # the reconstruction check below guards the result
+        block = np.zeros((ns, ns), dtype=bool)
+        i = 0
+        while i < ns:
+            width = 2 if w[i].imag != 0 and i + 1 < ns else 1
+            block[i : i + width, i : i + width] = True
+            i += width
+        scale = np.abs(D).max()
+        if np.abs(D[~block]).max(initial=0.0) > 1e-10 * scale:
+            raise ValueError("not block diagonal")
+        mask = block & (np.abs(D) > 1e-13 * scale)
         lo = np.array([int(np.argmax(r)) for r in mask], dtype=np.int64)
         hi = np.array([ns - int(np.argmax(r[::-1])) for r in mask], dtype=np.int64)
         if np.any(hi - lo > 2) or np.any(~mask.any(axis=1)):
@@ -495,7 +507,9 @@ def road_inputs(model: VehicleModel, profile: Profile) -> tuple[np.ndarray, np.n
         )
     lead = float(offs.max())
     first = int(np.ceil(lead / profile.dx - 1e-9))
-    x = profile.distance[first:]
+    x = np.arange(first, profile.n_samples, dtype=float)  # profile.distance[first:], its bits
+    x *= profile.dx
+    x += profile.start
     if x.size < 2:
         raise AnalysisError(
             f"profile {profile.name!r} ({profile.length:g} m) is shorter than the vehicle ({lead:g} m)"
@@ -564,9 +578,11 @@ def simulate(
     Y, _ = simulate_inputs(model, u, dt, outs)
     from roadvib.response.spectral import warn_if_wheel_lifts_off
 
-    warn_if_wheel_lifts_off(outs, np.sqrt(np.mean(Y**2, axis=1)))
+    warn_if_wheel_lifts_off(outs, np.sqrt(np.einsum("ij,ij->i", Y, Y) / Y.shape[1]))
+    time_s = np.arange(x.size, dtype=float)
+    time_s *= dt
     return TimeResponse(
-        time_s=np.arange(x.size) * dt,
+        time_s=time_s,
         distance_m=x,
         outputs=outs,
         values=Y,
