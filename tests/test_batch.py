@@ -490,7 +490,7 @@ def test_receptance_cache_gives_the_uncached_tables(survey: Path,
     """The receptance is solved once per vehicle and frequency grid in a worker (the response
     grid and one comfort grid per speed), not per segment and track, and not again for the
     next file on the same grids; the memo changes no bit of the tables."""
-    import roadvib.batch.compute as comp
+    import roadvib.batch.response_stage as comp
     from roadvib.vehicle.base import VehicleModel
 
     calls: list[int] = []

@@ -114,7 +114,7 @@ def test_weighting_squared_is_the_magnitude_squared() -> None:
 
 @pytest.mark.parametrize("name", ["barbosa2012", "golden_car", "truck_3axle", "barbosa2012_seat"])
 def test_batch_response_grid_is_the_response_module(name: str) -> None:
-    from roadvib.batch.compute import _Grid
+    from roadvib.batch.response_stage import _Grid
 
     model = load_vehicle(name)
     outs = [o for o in ("heave_acceleration", "pitch_acceleration") if o in model.output_names()]
@@ -136,7 +136,7 @@ def test_batch_response_grid_is_the_response_module(name: str) -> None:
 
 
 def test_batch_tables_are_the_road_spectra() -> None:
-    from roadvib.batch.compute import _Tables
+    from roadvib.batch.response_stage import _Tables
 
     sps = spectrum.psd_many(_profiles([100.0, 100.0, 100.0]), longest_wavelength=100.0,
                             shortest_wavelength=0.1)
