@@ -22,7 +22,13 @@ from scipy import signal
 
 from _timing import best_of
 from roadvib.road import roughness
-from roadvib.road._iri_kernels import LANE_BLOCK, _advance_lanes, _load_block, gc_coefficients
+from roadvib.road._iri_kernels import (
+    LANE_BLOCK,
+    _advance_lanes,
+    _load_block,
+    gc_coefficients,
+    lane_cuts,
+)
 from roadvib.standards import astm_e1926 as e1926
 
 DX = 0.025
@@ -141,7 +147,7 @@ def main(n: int = 10_000_000) -> None:
     _, t_rv, res = best_of(lambda: roughness.iri_segments_array(y, DX, segment_length=SEGMENT))
     seg = res[0]
     warm = roughness._discrete(DX)[2]
-    cuts = roughness._lanes(roughness._segment_edges(n - k, DX, SEGMENT), warm, None)
+    cuts = lane_cuts(roughness._segment_edges(n - k, DX, SEGMENT), warm, None)
     nl = cuts.size - 1
     _, t_seq, res1 = best_of(
         lambda: roughness.iri_segments_array(y, DX, segment_length=SEGMENT, lanes=1)

@@ -182,11 +182,13 @@ def test_simd_lanes_match_one_lane_on_any_length(lanes: int) -> None:
 
 
 def test_lanes_cut_the_work_evenly() -> None:
+    from roadvib.road._iri_kernels import lane_cuts
+
     dx = 0.025
     _, _, warm = roughness._discrete(dx)
     n = 10_000_000
     edges = roughness._segment_edges(n, dx, 100.0)
-    cuts = roughness._lanes(edges, warm, None)
+    cuts = lane_cuts(edges, warm, None)
     count = cuts.size - 1
     assert count in (16, 32) and cuts[0] == 0 and cuts[-1] == n
     assert np.all(np.isin(cuts, edges))  # 100 m segments: every lane starts at an edge
@@ -194,12 +196,12 @@ def test_lanes_cut_the_work_evenly() -> None:
     assert steps.max() - steps.min() <= 4000  # within one segment of 4000 samples
     # 5 km segments (200,000 samples) are too long to cut at: lanes cut inside them
     long = roughness._segment_edges(n, dx, 5000.0)
-    cuts = roughness._lanes(long, warm, 32)
+    cuts = lane_cuts(long, warm, 32)
     steps = np.diff(cuts) + np.r_[0, np.full(31, warm)]
     assert steps.max() - steps.min() <= steps.mean() / 32 + 1
     assert not np.all(np.isin(cuts[1:-1], long))
-    assert roughness._lanes(edges[:11], warm, None).size == 2  # 1 km: one lane
-    assert roughness._lanes(edges[:11], warm, 8).size == 9  # asked for: eight lanes
+    assert lane_cuts(edges[:11], warm, None).size == 2  # 1 km: one lane
+    assert lane_cuts(edges[:11], warm, 8).size == 9  # asked for: eight lanes
 
 
 def test_non_finite_elevation_raises_with_lanes() -> None:

@@ -27,7 +27,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["LANE_BLOCK", "gc_coefficients", "gc_step", "rs_series", "segment_sums", "steady_start"]
+__all__ = ["LANE_BLOCK", "LANE_RATE", "MAX_LANES", "auto_lanes", "gc_coefficients", "gc_step", "lane_cuts",
+           "rs_series", "segment_sums", "steady_start"]
 
 
 @njit(inline="always")
@@ -213,3 +214,49 @@ def rs_series(y, k, inv, st, pr, z_init, out):  # pragma: no cover - compiled
         z0, z1, z2, z3 = gc_step(c, z0, z1, z2, z3, y, j, k, inv)
         out[j] = abs(z0 - z2)
     return out
+
+
+# Lane steps per second of segment_sums by lane count (M/s; 10 M samples at 25 mm, one
+# core of the development machine, 2026-12-16, mean of 4 runs on a loaded machine; only
+# the ratios matter); 64 lanes measured slower than 32 (364 M/s), so automatic stops at 32
+LANE_RATE = {1: 150.0, 2: 175.0, 4: 230.0, 8: 230.0, 16: 405.0, 32: 440.0}
+MAX_LANES = 256  # the most lanes lane_cuts (and iri_segments_array) accept
+
+
+def lane_cuts(edges: np.ndarray, warm: int, lanes: int | None) -> np.ndarray:
+    """Slope indices where the kernel's lanes start, then the slope count.
+
+    ``L`` lanes share the work evenly: lane 0 starts at the first slope, every other lane
+    ``warm`` samples before its first slope, so each lane steps ``(n + (L-1) warm) / L``
+    times. A cut moves to the nearest segment edge when that is within 1/64 of a lane
+    (lanes then change segment at the same steps, which keeps the lock-step blocks long;
+    segments too long for that are few per lane, so their edges end few blocks).
+    """
+    n = int(edges[-1])
+    count = auto_lanes(n, warm) if lanes is None else int(lanes)
+    if count == 1 or n < count * LANE_BLOCK:
+        return np.array([0, n], dtype=np.int64)
+    per = (n + (count - 1) * warm) / count
+    if per > 2 * warm:
+        exact = np.arange(1, count) * per - np.arange(count - 1) * warm
+    else:  # short profile: lanes whose warm-up would reach the start begin there exactly
+        per = n / count
+        exact = np.arange(1, count) * per
+    near = np.clip(np.searchsorted(edges, exact), 1, edges.size - 1)
+    near = np.where(exact - edges[near - 1] < edges[near] - exact, near - 1, near)
+    cuts = np.where(np.abs(edges[near] - exact) <= per / 64, edges[near], np.rint(exact))
+    cuts = np.concatenate(([0], cuts.astype(np.int64), [n]))
+    if np.any(np.diff(cuts) <= 0):
+        return np.array([0, n], dtype=np.int64)
+    return cuts
+
+
+def auto_lanes(n: int, warm: int) -> int:
+    """The lane count of least modelled time ``(n + (L-1) warm) / rate(L)`` (1 if none wins)."""
+    best, best_time = 1, n / LANE_RATE[1]
+    for count, rate in LANE_RATE.items():
+        if count > 1 and (n + (count - 1) * warm) / count > 2 * warm:
+            time = (n + (count - 1) * warm) / rate
+            if time < best_time:
+                best, best_time = count, time
+    return best

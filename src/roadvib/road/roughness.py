@@ -45,7 +45,7 @@ import numpy as np
 from roadvib.errors import AnalysisError, ParameterError
 from roadvib.profile import Profile
 from roadvib.results import column_records, concise_repr, table_frame
-from roadvib.road._iri_kernels import LANE_BLOCK, rs_series, segment_sums
+from roadvib.road._iri_kernels import MAX_LANES, lane_cuts, rs_series, segment_sums
 from roadvib.road._ride_kernels import continuous_rs, rs_series4, sliding_mean
 from roadvib.road.plausibility import check_iri_sampling
 from roadvib.standards import astm_e1926 as e1926
@@ -65,11 +65,6 @@ __all__ = [
 ]
 
 _WARMUP_DECAY = 1e-18
-# lane steps per second of segment_sums by lane count (M/s; 10 M samples at 25 mm, one
-# core of the development machine, 2026-12-16, mean of 4 runs on a loaded machine; only
-# the ratios matter); 64 lanes measured slower than 32 (364 M/s), so automatic stops at 32
-_LANE_RATE = {1: 150.0, 2: 175.0, 4: 230.0, 8: 230.0, 16: 405.0, 32: 440.0}
-_MAX_LANES = 256
 _MIN_LANE_FACTOR = 8  # continuous IRI: four lanes only when the profile is >= 8 warm-ups long
 
 
@@ -186,45 +181,6 @@ def _segment_edges(n_slopes: int, dx: float, segment_length: float) -> np.ndarra
             f"(needs at least {dx:g} m)",
         )
     return edges
-
-
-def _lanes(edges: np.ndarray, warm: int, lanes: int | None) -> np.ndarray:
-    """Slope indices where the kernel's lanes start, then the slope count.
-
-    ``L`` lanes share the work evenly: lane 0 starts at the first slope, every other lane
-    ``warm`` samples before its first slope, so each lane steps ``(n + (L-1) warm) / L``
-    times. A cut moves to the nearest segment edge when that is within 1/64 of a lane
-    (lanes then change segment at the same steps, which keeps the lock-step blocks long;
-    segments too long for that are few per lane, so their edges end few blocks).
-    """
-    n = int(edges[-1])
-    count = _auto_lanes(n, warm) if lanes is None else int(lanes)
-    if count == 1 or n < count * LANE_BLOCK:
-        return np.array([0, n], dtype=np.int64)
-    per = (n + (count - 1) * warm) / count
-    if per > 2 * warm:
-        exact = np.arange(1, count) * per - np.arange(count - 1) * warm
-    else:  # short profile: lanes whose warm-up would reach the start begin there exactly
-        per = n / count
-        exact = np.arange(1, count) * per
-    near = np.clip(np.searchsorted(edges, exact), 1, edges.size - 1)
-    near = np.where(exact - edges[near - 1] < edges[near] - exact, near - 1, near)
-    cuts = np.where(np.abs(edges[near] - exact) <= per / 64, edges[near], np.rint(exact))
-    cuts = np.concatenate(([0], cuts.astype(np.int64), [n]))
-    if np.any(np.diff(cuts) <= 0):
-        return np.array([0, n], dtype=np.int64)
-    return cuts
-
-
-def _auto_lanes(n: int, warm: int) -> int:
-    """The lane count of least modelled time ``(n + (L-1) warm) / rate(L)`` (1 if none wins)."""
-    best, best_time = 1, n / _LANE_RATE[1]
-    for count, rate in _LANE_RATE.items():
-        if count > 1 and (n + (count - 1) * warm) / count > 2 * warm:
-            time = (n + (count - 1) * warm) / rate
-            if time < best_time:
-                best, best_time = count, time
-    return best
 
 
 def rectified_slope(elevation: np.ndarray | Sequence[float], dx: float) -> np.ndarray:
@@ -354,15 +310,15 @@ def iri_segments_array(
     y, k = _check(elevation, dx, finite=False)
     if lanes is not None and (
         isinstance(lanes, bool) or not isinstance(lanes, int | np.integer)
-        or not 1 <= lanes <= _MAX_LANES
+        or not 1 <= lanes <= MAX_LANES
     ):
-        raise ParameterError("lanes", f"must be None or an integer 1 … {_MAX_LANES}, got {lanes!r}")
+        raise ParameterError("lanes", f"must be None or an integer 1 … {MAX_LANES}, got {lanes!r}")
     st, pr, warm = _discrete(float(dx))
     if offset != 0 or (total_samples is not None and total_samples != y.size):
         return _window_segments(y, k, float(dx), segment_length, lanes, offset, total_samples)
     n_slopes = y.size - k
     edges = _segment_edges(n_slopes, dx, segment_length)
-    cuts = _lanes(edges, warm, lanes)
+    cuts = lane_cuts(edges, warm, lanes)
     sums = segment_sums(y, k, 1.0 / (k * dx), st, pr, _initial_state(y, dx), edges, cuts, warm)
     _finite_sums(y, sums)
     counts = np.diff(edges)
@@ -420,7 +376,7 @@ def _window_segments(y: np.ndarray, k: int, dx: float, segment_length: float,
     lead = int(local[0] > 0)  # slopes before the first segment: warm-up, dropped
     if lead:
         local = np.concatenate(([0], local))
-    cuts = _lanes(local, warm, lanes)
+    cuts = lane_cuts(local, warm, lanes)
     sums = segment_sums(y, k, inv, st, pr, np.array([s0, 0.0, s0, 0.0]), local, cuts, warm)
     _finite_sums(y, sums)
     sums = sums[lead:]
