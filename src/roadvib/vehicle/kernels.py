@@ -306,6 +306,11 @@ def weighted_power(
         Real array ``(*R, ..., o, V)`` (``R`` the road axes of the weights, none for
         ``(V, f)``).
     """
+    if cross_weights is None:  # uncorrelated tracks: the prepared form, used once
+        if weights is None:
+            raise ValueError("weights are needed unless cross_weights is given")
+        return PowerPlan(Y, omega, offsets_m, speeds_m_s, input_groups=input_groups,
+                         output_weights=output_weights)(weights)
     w = np.asarray(omega, dtype=float)
     x = np.asarray(offsets_m, dtype=float)
     v = np.atleast_1d(np.asarray(speeds_m_s, dtype=float))
@@ -313,40 +318,31 @@ def weighted_power(
     nf, nv = w.size, v.size
     groups = np.zeros(m, dtype=int) if input_groups is None else np.asarray(input_groups)
     lead, no = Y.shape[:-3], Y.shape[-2]
-
-    def by_road(out: np.ndarray, roads: tuple[int, ...]) -> np.ndarray:
-        """``(*lead, o, R·V)`` → ``(*R, *lead, o, V)``."""
-        out = out.reshape(*lead, no, -1, nv)
-        return np.moveaxis(out, -2, 0).reshape(*roads, *lead, no, nv)
-
-    if cross_weights is not None:
-        CW = np.asarray(cross_weights)
-        ng = int(groups.max()) + 1
-        if CW.ndim < 4 or CW.shape[-4:-2] != (ng, ng):
-            raise ValueError(f"cross_weights must have shape (..., {ng}, {ng}, V, f), got {CW.shape}")
-        roads = CW.shape[:-4]
-        CW = np.broadcast_to(CW, (*roads, ng, ng, nv, nf))
-        CW = CW.reshape(-1, ng, ng, nv, nf) if roads else CW[None]
-        nr = CW.shape[0]
-        # move frequency last for matmul: (..., o, m, f)
-        Yt = np.moveaxis(Y, -3, -1)
-        acc = np.zeros((*lead, no, nr * nv))
-        for j in range(m):
-            for k in range(j, m):
-                P = Yt[..., j, :] * np.conj(Yt[..., k, :])  # (..., o, f)
-                if output_weights is not None:
-                    P = P * output_weights
-                E = np.exp(-1j * w[:, None] * (x[j] - x[k]) / v[None, :])  # (f, V)
-                if nr == 1:
-                    Q = CW[0, groups[j], groups[k]].T * E  # (f, V)
-                else:
-                    Q = (np.moveaxis(CW[:, groups[j], groups[k]], -1, 0) * E[:, None, :]).reshape(nf, nr * nv)
-                acc += (1.0 if j == k else 2.0) * (P.real @ Q.real - P.imag @ Q.imag)
-        return by_road(acc, roads)
-    if weights is None:
-        raise ValueError("weights are needed unless cross_weights is given")
-    plan = PowerPlan(Y, w, x, v, input_groups=groups, output_weights=output_weights)
-    return plan(weights)
+    # the general form: complex weights per pair of tracks
+    CW = np.asarray(cross_weights)
+    ng = int(groups.max()) + 1
+    if CW.ndim < 4 or CW.shape[-4:-2] != (ng, ng):
+        raise ValueError(f"cross_weights must have shape (..., {ng}, {ng}, V, f), got {CW.shape}")
+    roads = CW.shape[:-4]
+    CW = np.broadcast_to(CW, (*roads, ng, ng, nv, nf))
+    CW = CW.reshape(-1, ng, ng, nv, nf) if roads else CW[None]
+    nr = CW.shape[0]
+    # move frequency last for matmul: (..., o, m, f)
+    Yt = np.moveaxis(Y, -3, -1)
+    acc = np.zeros((*lead, no, nr * nv))
+    for j in range(m):
+        for k in range(j, m):
+            P = Yt[..., j, :] * np.conj(Yt[..., k, :])  # (..., o, f)
+            if output_weights is not None:
+                P = P * output_weights
+            E = np.exp(-1j * w[:, None] * (x[j] - x[k]) / v[None, :])  # (f, V)
+            if nr == 1:
+                Q = CW[0, groups[j], groups[k]].T * E  # (f, V)
+            else:
+                Q = (np.moveaxis(CW[:, groups[j], groups[k]], -1, 0) * E[:, None, :]).reshape(nf, nr * nv)
+            acc += (1.0 if j == k else 2.0) * (P.real @ Q.real - P.imag @ Q.imag)
+    out = acc.reshape(*lead, no, -1, nv)  # (*lead, o, R·V) → (*R, *lead, o, V)
+    return np.moveaxis(out, -2, 0).reshape(*roads, *lead, no, nv)
 
 
 class PowerPlan:
